@@ -1,0 +1,202 @@
+//! The TOML blade format (docs/blade-format.md). SI units; angles in degrees where the key
+//! ends in `_deg`. Unknown keys are errors, so a misspelt or wrongly-unitted key is caught.
+
+use super::BladeFileError;
+use crate::model::blade::{Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
+use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    name: String,
+    #[serde(default)]
+    #[allow(dead_code)]
+    description: Option<String>,
+    rotor: RotorToml,
+    discretisation: DiscToml,
+    #[serde(default)]
+    damping: Option<DampingToml>,
+    #[serde(default)]
+    axis: Option<AxisToml>,
+    station: Vec<Spanned<StationToml>>,
+    #[serde(default)]
+    point_mass: Vec<Spanned<PointMassToml>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RotorToml {
+    hub_radius: f64,
+    nominal_speed: f64,
+    #[serde(default)]
+    precone_deg: f64,
+    #[serde(default)]
+    pitch_deg: f64,
+    root: RootToml,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum RootToml {
+    Cantilevered,
+    Hinged,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DiscToml {
+    #[serde(default)]
+    elements: Option<usize>,
+    #[serde(default)]
+    boundaries: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, tag = "model", rename_all = "snake_case")]
+enum DampingToml {
+    None,
+    StiffnessProportional { beta: f64 },
+    Modal { ratio: f64 },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxisToml {
+    chord_reference: [f64; 3],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StationToml {
+    x: f64,
+    #[serde(default)]
+    y: f64,
+    #[serde(default)]
+    z: f64,
+    #[serde(default)]
+    twist_deg: f64,
+    mass: f64,
+    #[serde(default)]
+    cg: [f64; 2],
+    m_xixi: f64,
+    m_etaeta: f64,
+    #[serde(default)]
+    m_xieta: f64,
+    ea: f64,
+    ei_flap: f64,
+    ei_lag: f64,
+    #[serde(default)]
+    ei_flap_lag: f64,
+    gj: f64,
+    #[serde(default)]
+    sc: [f64; 2],
+    #[serde(default)]
+    tc: [f64; 2],
+    #[serde(default)]
+    tension_torsion: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointMassToml {
+    s: f64,
+    mass: f64,
+    #[serde(default)]
+    offset: [f64; 3],
+    /// Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the mass's own centre, section axes (kg·m²).
+    #[serde(default)]
+    inertia: [f64; 6],
+}
+
+fn line_of(text: &str, byte: usize) -> usize {
+    text.as_bytes()[..byte.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// Parses and validates a TOML blade. `file` names the source in error messages.
+pub fn parse(text: &str, file: &str) -> Result<Blade, BladeFileError> {
+    let f: File = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| line_of(text, s.start));
+        BladeFileError::single(file, line, e.message().trim().to_string())
+    })?;
+    let discretisation = match (f.discretisation.elements, f.discretisation.boundaries) {
+        (Some(n), None) => Discretisation::Uniform(n),
+        (None, Some(b)) => Discretisation::Boundaries(b),
+        _ => {
+            return Err(BladeFileError::single(
+                file,
+                None,
+                "[discretisation] needs exactly one of `elements` (a count) or `boundaries` (arc-length fractions 0..1)",
+            ))
+        }
+    };
+    let stations: Vec<Station> = f
+        .station
+        .iter()
+        .map(|sp| {
+            let s = sp.get_ref();
+            Station {
+                point: Vector3::new(s.x, s.y, s.z),
+                section: Section {
+                    mass: s.mass,
+                    cg: s.cg,
+                    m_xixi: s.m_xixi,
+                    m_etaeta: s.m_etaeta,
+                    m_xieta: s.m_xieta,
+                    ea: s.ea,
+                    ei_flap: s.ei_flap,
+                    ei_lag: s.ei_lag,
+                    ei_flap_lag: s.ei_flap_lag,
+                    gj: s.gj,
+                    sc: s.sc,
+                    tc: s.tc,
+                    tension_torsion: s.tension_torsion,
+                    twist: s.twist_deg.to_radians(),
+                },
+            }
+        })
+        .collect();
+    let point_masses = f
+        .point_mass
+        .iter()
+        .map(|sp| {
+            let p = sp.get_ref();
+            let i = p.inertia;
+            PointMass {
+                s: p.s,
+                mass: p.mass,
+                offset: Vector3::from(p.offset),
+                inertia: Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]),
+            }
+        })
+        .collect();
+    let blade = Blade {
+        name: f.name,
+        stations,
+        point_masses,
+        rotor: Rotor {
+            hub_radius: f.rotor.hub_radius,
+            nominal_speed: f.rotor.nominal_speed,
+            precone: f.rotor.precone_deg.to_radians(),
+            pitch: f.rotor.pitch_deg.to_radians(),
+        },
+        root: match f.rotor.root {
+            RootToml::Cantilevered => RootCondition::Cantilevered,
+            RootToml::Hinged => RootCondition::Hinged,
+        },
+        discretisation,
+        damping: match f.damping {
+            None | Some(DampingToml::None) => Damping::None,
+            Some(DampingToml::StiffnessProportional { beta }) => Damping::StiffnessProportional { beta },
+            Some(DampingToml::Modal { ratio }) => Damping::Modal { ratio },
+        },
+        chord_reference: f.axis.map(|a| Vector3::from(a.chord_reference)).unwrap_or_else(Vector3::y),
+    };
+    let v = blade.validate();
+    if !v.is_empty() {
+        let lines: Vec<usize> = f.station.iter().map(|s| line_of(text, s.span().start)).collect();
+        return Err(BladeFileError::from_violations(file, &v, |i| lines.get(i).copied()));
+    }
+    Ok(blade)
+}

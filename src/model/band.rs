@@ -1,0 +1,102 @@
+//! A square band matrix: entries (i, j) with |i − j| ≤ kd, stored row by row.
+//!
+//! Neighbouring beam nodes couple only with each other, so every FFR invariant of the blade
+//! is banded with kd = 11 (two nodes of six DOFs). Linear combinations of invariants, the
+//! operation evaluated for every new hub motion, cost O(n·kd).
+
+use faer::Mat;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Band {
+    n: usize,
+    kd: usize,
+    data: Vec<f64>,
+}
+
+impl Band {
+    pub fn zeros(n: usize, kd: usize) -> Band {
+        Band { n, kd, data: vec![0.0; n * (2 * kd + 1)] }
+    }
+    pub fn n(&self) -> usize {
+        self.n
+    }
+    pub fn kd(&self) -> usize {
+        self.kd
+    }
+    #[inline]
+    fn idx(&self, i: usize, j: usize) -> usize {
+        debug_assert!(i.abs_diff(j) <= self.kd, "({i}, {j}) outside the band {}", self.kd);
+        i * (2 * self.kd + 1) + (j + self.kd - i)
+    }
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        if i.abs_diff(j) > self.kd {
+            0.0
+        } else {
+            self.data[self.idx(i, j)]
+        }
+    }
+    #[inline]
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.idx(i, j);
+        self.data[k] += v;
+    }
+    /// self += a · other (same shape).
+    pub fn axpy(&mut self, a: f64, other: &Band) {
+        debug_assert_eq!((self.n, self.kd), (other.n, other.kd));
+        if a != 0.0 {
+            for (x, y) in self.data.iter_mut().zip(&other.data) {
+                *x += a * y;
+            }
+        }
+    }
+    /// self += a · otherᵀ.
+    pub fn axpy_transposed(&mut self, a: f64, other: &Band) {
+        if a == 0.0 {
+            return;
+        }
+        for i in 0..self.n {
+            let lo = i.saturating_sub(self.kd);
+            let hi = (i + self.kd).min(self.n - 1);
+            for j in lo..=hi {
+                let v = other.get(j, i);
+                self.add(i, j, a * v);
+            }
+        }
+    }
+    pub fn scale(&mut self, a: f64) {
+        self.data.iter_mut().for_each(|x| *x *= a);
+    }
+    /// y = self · x.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        for i in 0..self.n {
+            let lo = i.saturating_sub(self.kd);
+            let hi = (i + self.kd).min(self.n - 1);
+            let row = &self.data[i * (2 * self.kd + 1)..];
+            let mut acc = 0.0;
+            for j in lo..=hi {
+                acc += row[j + self.kd - i] * x[j];
+            }
+            y[i] = acc;
+        }
+    }
+    pub fn to_dense(&self) -> Mat<f64> {
+        Mat::from_fn(self.n, self.n, |i, j| self.get(i, j))
+    }
+    /// Largest |A − Aᵀ| entry relative to the largest |A| entry.
+    pub fn asymmetry(&self) -> f64 {
+        let mut big: f64 = 0.0;
+        let mut diff: f64 = 0.0;
+        for i in 0..self.n {
+            for j in i.saturating_sub(self.kd)..=(i + self.kd).min(self.n - 1) {
+                big = big.max(self.get(i, j).abs());
+                diff = diff.max((self.get(i, j) - self.get(j, i)).abs());
+            }
+        }
+        if big == 0.0 {
+            0.0
+        } else {
+            diff / big
+        }
+    }
+}

@@ -1,0 +1,183 @@
+//! Two-node spatial Euler–Bernoulli beam element: shape functions and stiffness.
+//!
+//! Local DOFs per node, in the element frame (e₁ along the element, e₂ chordwise, e₃
+//! flapwise): [u, v, w, φ, θ_y, θ_z]. Axial u and torsion φ are linear; v and w are cubic
+//! Hermite with v′ = θ_z and w′ = −θ_y. The section rotation is (φ, −w′, v′).
+
+use nalgebra::{Matrix3, SMatrix, SVector};
+
+pub type Mat12 = SMatrix<f64, 12, 12>;
+pub type Mat6x12 = SMatrix<f64, 6, 12>;
+pub type Mat3x12 = SMatrix<f64, 3, 12>;
+
+/// Gauss–Legendre points and weights on [0, 1] (4 points: exact to degree 7).
+pub const GAUSS: [(f64, f64); 4] = [
+    (0.069_431_844_202_973_71, 0.173_927_422_568_726_93),
+    (0.330_009_478_207_571_9, 0.326_072_577_431_273_07),
+    (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
+    (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
+];
+
+/// Hermite functions and their first and second x-derivatives at s ∈ [0, 1], length l.
+fn hermite(s: f64, l: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
+    let (s2, s3) = (s * s, s * s * s);
+    let h = [1.0 - 3.0 * s2 + 2.0 * s3, l * (s - 2.0 * s2 + s3), 3.0 * s2 - 2.0 * s3, l * (-s2 + s3)];
+    let d = [(-6.0 * s + 6.0 * s2) / l, 1.0 - 4.0 * s + 3.0 * s2, (6.0 * s - 6.0 * s2) / l, -2.0 * s + 3.0 * s2];
+    let dd = [(-6.0 + 12.0 * s) / (l * l), (-4.0 + 6.0 * s) / l, (6.0 - 12.0 * s) / (l * l), (-2.0 + 6.0 * s) / l];
+    (h, d, dd)
+}
+
+/// Local [S_tra; S_rot] (6×12) at s.
+pub fn shape_local(s: f64, l: f64) -> Mat6x12 {
+    let (h, d, _) = hermite(s, l);
+    let mut m = Mat6x12::zeros();
+    let (n1, n2) = (1.0 - s, s);
+    // translations
+    m[(0, 0)] = n1;
+    m[(0, 6)] = n2;
+    for (k, (cv, cw)) in [(1, 2), (5, 4), (7, 8), (11, 10)].iter().enumerate() {
+        let sign = if k % 2 == 1 { -1.0 } else { 1.0 };
+        m[(1, *cv)] = h[k];
+        m[(2, *cw)] = sign * h[k];
+        // rotations: θ_y = −w′, θ_z = v′
+        m[(4, *cw)] = -sign * d[k];
+        m[(5, *cv)] = d[k];
+    }
+    m[(3, 3)] = n1;
+    m[(3, 9)] = n2;
+    m
+}
+
+/// Rows of the local strain operator at s: ε = u′, κ_φ = φ′, κ_w = w″, κ_v = v″ (4×12).
+fn strain_local(s: f64, l: f64) -> SMatrix<f64, 4, 12> {
+    let (_, _, dd) = hermite(s, l);
+    let mut b = SMatrix::<f64, 4, 12>::zeros();
+    b[(0, 0)] = -1.0 / l;
+    b[(0, 6)] = 1.0 / l;
+    b[(1, 3)] = -1.0 / l;
+    b[(1, 9)] = 1.0 / l;
+    for (k, (cv, cw)) in [(1, 2), (5, 4), (7, 8), (11, 10)].iter().enumerate() {
+        let sign = if k % 2 == 1 { -1.0 } else { 1.0 };
+        b[(2, *cw)] = sign * dd[k];
+        b[(3, *cv)] = dd[k];
+    }
+    b
+}
+
+/// Slopes used by the geometric stiffness: v′, w′, φ′ (3×12).
+fn slopes_local(s: f64, l: f64) -> Mat3x12 {
+    let (_, d, _) = hermite(s, l);
+    let mut g = Mat3x12::zeros();
+    for (k, (cv, cw)) in [(1, 2), (5, 4), (7, 8), (11, 10)].iter().enumerate() {
+        let sign = if k % 2 == 1 { -1.0 } else { 1.0 };
+        g[(0, *cv)] = d[k];
+        g[(1, *cw)] = sign * d[k];
+    }
+    g[(2, 3)] = -1.0 / l;
+    g[(2, 9)] = 1.0 / l;
+    g
+}
+
+/// Section stiffness at one Gauss point, in the section's own (twisted) axes.
+#[derive(Clone, Copy, Debug)]
+pub struct SectionStiffness {
+    pub ea: f64,
+    pub gj: f64,
+    pub ei_flap: f64,
+    pub ei_lag: f64,
+    pub ei_flap_lag: f64,
+    /// Tension-centre offset (ξ, η) relative to the element's elastic (shear-centre) line.
+    pub tc: [f64; 2],
+    /// Twist of the section relative to the element frame δ (rad).
+    pub delta: f64,
+}
+
+impl SectionStiffness {
+    /// D on (ε, φ′, w″, v″) in the element frame. Energy ½ EA (ε − ξ_t v_s″ − η_t w_s″)² +
+    /// ½ EI_f w_s″² + ½ EI_l v_s″² + EI_fl v_s″ w_s″ + ½ GJ φ′², with (v_s, w_s) the
+    /// displacements in the section axes.
+    fn d(&self) -> SMatrix<f64, 4, 4> {
+        let (xt, et) = (self.tc[0], self.tc[1]);
+        let ea = self.ea;
+        let dsec = SMatrix::<f64, 4, 4>::new(
+            ea, 0.0, -ea * et, -ea * xt,
+            0.0, self.gj, 0.0, 0.0,
+            -ea * et, 0.0, self.ei_flap + ea * et * et, self.ei_flap_lag + ea * xt * et,
+            -ea * xt, 0.0, self.ei_flap_lag + ea * xt * et, self.ei_lag + ea * xt * xt,
+        );
+        let (sn, cs) = self.delta.sin_cos();
+        // (ε, φ′, w_s″, v_s″) = Q (ε, φ′, w″, v″)
+        let q = SMatrix::<f64, 4, 4>::new(
+            1.0, 0.0, 0.0, 0.0,
+            0.0, 1.0, 0.0, 0.0,
+            0.0, 0.0, cs, -sn,
+            0.0, 0.0, sn, cs,
+        );
+        q.transpose() * dsec * q
+    }
+}
+
+/// Local stiffness ∫ Bᵀ D B dx, with the section stiffness sampled at the Gauss points, then
+/// moved from the elastic line at offset `sc` (element-frame ξ, η) to the reference-axis
+/// nodes by rigid links.
+pub fn stiffness_local(l: f64, sections: &[SectionStiffness; 4], sc: [f64; 2]) -> Mat12 {
+    let mut k = Mat12::zeros();
+    for ((s, w), sec) in GAUSS.iter().zip(sections) {
+        let b = strain_local(*s, l);
+        k += (w * l) * b.transpose() * sec.d() * b;
+    }
+    if sc != [0.0, 0.0] {
+        let t = rigid_link(sc);
+        k = t.transpose() * k * t;
+    }
+    k
+}
+
+/// u_sc = u + θ × r_s at each node, r_s = (0, ξ_s, η_s); rotations unchanged.
+fn rigid_link(sc: [f64; 2]) -> Mat12 {
+    let mut t = Mat12::identity();
+    let r = nalgebra::Vector3::new(0.0, sc[0], sc[1]);
+    let rt = crate::model::section::tilde(&r);
+    for n in 0..2 {
+        let o = 6 * n;
+        // θ × r = −r̃ θ
+        t.fixed_view_mut::<3, 3>(o, o + 3).copy_from(&(-rt));
+    }
+    t
+}
+
+/// Geometric stiffness ∫ N (v′² + w′² + k_A² φ′²) dx of the axial force N (sampled at the
+/// Gauss points with k_A² there).
+pub fn geometric_local(l: f64, n_k: &[(f64, f64); 4]) -> Mat12 {
+    let mut k = Mat12::zeros();
+    for ((s, w), (n, ka2)) in GAUSS.iter().zip(n_k) {
+        let g = slopes_local(*s, l);
+        let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(*n, *n, *n * ka2));
+        k += (w * l) * g.transpose() * d * g;
+    }
+    k
+}
+
+/// Transforms a local 6×12 shape matrix to the root frame: rows rotated by R, node DOF
+/// blocks mapped from global to local by Rᵀ.
+pub fn shape_global(local: &Mat6x12, r: &Matrix3<f64>) -> Mat6x12 {
+    let mut g = Mat6x12::zeros();
+    for row in 0..2 {
+        for blk in 0..4 {
+            let b = local.fixed_view::<3, 3>(3 * row, 3 * blk);
+            g.fixed_view_mut::<3, 3>(3 * row, 3 * blk).copy_from(&(r * b * r.transpose()));
+        }
+    }
+    g
+}
+
+/// Transforms a local 12×12 matrix to the root frame: Tᵀ K T with T = diag(Rᵀ, Rᵀ, Rᵀ, Rᵀ).
+pub fn matrix_global(local: &Mat12, r: &Matrix3<f64>) -> Mat12 {
+    let mut t = Mat12::zeros();
+    for blk in 0..4 {
+        t.fixed_view_mut::<3, 3>(3 * blk, 3 * blk).copy_from(&r.transpose());
+    }
+    t.transpose() * local * t
+}
+
+pub type Vec12 = SVector<f64, 12>;

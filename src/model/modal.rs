@@ -1,0 +1,248 @@
+//! Eigen-analysis of the linearised blade around a steady hub motion.
+//!
+//! 1. Undamped problem K φ = λ M φ with the full stiffness at this speed (structural +
+//!    geometric + inertial): Cholesky M = L Lᵀ, symmetric eigenproblem of L⁻¹ K L⁻ᵀ.
+//! 2. Gyroscopic and damping coupling: the state-space problem of the m lowest modes,
+//!    ż = [[0, I], [−Λ, −Φᵀ(G + D)Φ]] z, whose complex eigenvalues s give the damped
+//!    frequency |Im s| / 2π and the damping ratio −Re s / |s|. Where G and D vanish the
+//!    undamped result is exact and the state space is skipped.
+
+use super::ffr::{DampingMatrix, FfrModel, HubMotion};
+use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::{c64, Mat, Par, Side};
+use nalgebra::Vector3;
+
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
+pub enum ModalError {
+    #[error("the mass matrix is not positive definite: check mass and polar mass moments")]
+    MassNotPositive,
+    #[error("the eigen-solver did not converge")]
+    NoConvergence,
+    #[error("the model has no free degrees of freedom")]
+    Empty,
+}
+
+/// Dominant character of a mode shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ModeKind {
+    Flap,
+    Lag,
+    Torsion,
+    Axial,
+}
+
+impl ModeKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ModeKind::Flap => "flap",
+            ModeKind::Lag => "lag",
+            ModeKind::Torsion => "torsion",
+            ModeKind::Axial => "axial",
+        }
+    }
+}
+
+/// Share of the mode's kinetic energy in flap, lag, torsion and axial motion (sums to 1).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Fractions {
+    pub flap: f64,
+    pub lag: f64,
+    pub torsion: f64,
+    pub axial: f64,
+}
+
+impl Fractions {
+    pub fn kind(&self) -> ModeKind {
+        let v = [(self.flap, ModeKind::Flap), (self.lag, ModeKind::Lag), (self.torsion, ModeKind::Torsion), (self.axial, ModeKind::Axial)];
+        v.iter().fold(v[0], |a, b| if b.0 > a.0 { *b } else { a }).1
+    }
+}
+
+/// One mode of the linearised blade.
+#[derive(Clone, Debug)]
+pub struct Mode {
+    /// Damped frequency |Im s| / 2π (Hz).
+    pub frequency_hz: f64,
+    /// Damping ratio −Re s / |s| (negative: unstable).
+    pub damping_ratio: f64,
+    /// Eigenvalue s (1/s).
+    pub eigenvalue: c64,
+    /// Mode shape over the free DOFs, scaled so its largest entry is 1.
+    pub shape: Vec<c64>,
+    pub fractions: Fractions,
+    pub kind: ModeKind,
+}
+
+/// Generalised symmetric eigenproblem K φ = λ M φ (M positive definite): eigenvalues
+/// ascending and M-orthonormal eigenvectors as columns.
+pub fn symmetric_eigen(k: &Mat<f64>, m: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), ModalError> {
+    let n = k.nrows();
+    if n == 0 {
+        return Err(ModalError::Empty);
+    }
+    let llt = m.llt(Side::Lower).map_err(|_| ModalError::MassNotPositive)?;
+    let l = llt.L();
+    // C = L⁻¹ K L⁻ᵀ
+    let mut c = k.clone();
+    solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
+    let mut ct = c.transpose().to_owned();
+    solve_lower_triangular_in_place(l, ct.as_mut(), Par::Seq);
+    let cs = Mat::from_fn(n, n, |i, j| 0.5 * (ct[(i, j)] + ct[(j, i)]));
+    let eig = cs.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
+    let lam: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
+    let mut phi = eig.U().to_owned();
+    solve_upper_triangular_in_place(l.transpose(), phi.as_mut(), Par::Seq);
+    Ok((lam, phi))
+}
+
+/// D = M Φ diag(2ζωᵢ) Φᵀ M from the non-rotating modes of (K_s, M).
+pub fn modal_damping(model: &FfrModel, ratio: f64) -> Mat<f64> {
+    let m = model.mass.to_dense();
+    let n = model.n;
+    match symmetric_eigen(&model.k_s.to_dense(), &m) {
+        Ok((lam, phi)) => {
+            let mphi = &m * &phi;
+            let w = Mat::from_fn(n, n, |i, j| mphi[(i, j)] * 2.0 * ratio * lam[j].max(0.0).sqrt());
+            &w * mphi.transpose()
+        }
+        Err(_) => Mat::zeros(n, n),
+    }
+}
+
+/// Kinetic-energy shares of a mode shape, from nodal translations in the local frames and
+/// the rotation about the axis.
+pub fn fractions(model: &FfrModel, shape: &[c64]) -> Fractions {
+    let mut f = [0.0; 4];
+    for k in 0..model.mesh.nodes.len() {
+        let g = |d: usize| model.dof[6 * k + d].map(|i| shape[i]).unwrap_or(c64::new(0.0, 0.0));
+        let fr = model.node_frames[k];
+        let t = [g(0), g(1), g(2)];
+        let r = [g(3), g(4), g(5)];
+        let proj = |col: usize, v: &[c64; 3]| -> f64 {
+            let a = fr.column(col);
+            (v[0] * a[0] + v[1] * a[1] + v[2] * a[2]).norm_sqr()
+        };
+        f[3] += model.node_mass[k] * proj(0, &t);
+        f[1] += model.node_mass[k] * proj(1, &t);
+        f[0] += model.node_mass[k] * proj(2, &t);
+        f[2] += model.node_polar[k] * proj(0, &r);
+    }
+    let s: f64 = f.iter().sum::<f64>().max(f64::MIN_POSITIVE);
+    Fractions { flap: f[0] / s, lag: f[1] / s, torsion: f[2] / s, axial: f[3] / s }
+}
+
+/// M-weighted modal assurance criterion of two complex shapes.
+pub fn mac(m: &Mat<f64>, a: &[c64], b: &[c64]) -> f64 {
+    let n = a.len();
+    let inner = |x: &[c64], y: &[c64]| {
+        let mut acc = c64::new(0.0, 0.0);
+        for i in 0..n {
+            let lo = i.saturating_sub(super::ffr::KD);
+            let hi = (i + super::ffr::KD + 1).min(n);
+            let mut row = c64::new(0.0, 0.0);
+            for j in lo..hi {
+                row += y[j] * m[(i, j)];
+            }
+            acc += x[i].conj() * row;
+        }
+        acc
+    };
+    let ab = inner(a, b).norm_sqr();
+    let aa = inner(a, a).re;
+    let bb = inner(b, b).re;
+    if aa <= 0.0 || bb <= 0.0 {
+        0.0
+    } else {
+        ab / (aa * bb)
+    }
+}
+
+/// The `count` lowest modes of the blade linearised around the steady hub motion (ω̇ = 0).
+pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Vec<Mode>, ModalError> {
+    let n = model.n;
+    let k = model.stiffness(motion).to_dense();
+    let m = model.mass.to_dense();
+    let ks = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
+    let (lam, phi) = symmetric_eigen(&ks, &m)?;
+    let nb = n.min((3 * count + 10).max(40));
+    let mut c = model.gyroscopic(&motion.omega).to_dense();
+    match &model.damping {
+        DampingMatrix::None => {}
+        DampingMatrix::Band(d) => c += d.to_dense(),
+        DampingMatrix::Dense(d) => c += d,
+    }
+    let pb = phi.subcols(0, nb);
+    let chat = pb.transpose() * &c * pb;
+    let scale: f64 = lam[..nb].iter().map(|l| l.abs()).fold(0.0, f64::max).sqrt().max(1e-300);
+    let coupled = (0..nb).any(|i| (0..nb).any(|j| chat[(i, j)].abs() > 1e-13 * scale));
+    let mut raw: Vec<(c64, Vec<c64>)> = Vec::new();
+    if !coupled {
+        for i in 0..nb {
+            let s = if lam[i] >= 0.0 { c64::new(0.0, lam[i].sqrt()) } else { c64::new(-lam[i].sqrt(), 0.0) };
+            let mut eta = vec![c64::new(0.0, 0.0); nb];
+            eta[i] = c64::new(1.0, 0.0);
+            raw.push((s, eta));
+        }
+    } else {
+        let a = Mat::from_fn(2 * nb, 2 * nb, |i, j| match (i < nb, j < nb) {
+            (true, true) => 0.0,
+            (true, false) => if j - nb == i { 1.0 } else { 0.0 },
+            (false, true) => if i - nb == j { -lam[j] } else { 0.0 },
+            (false, false) => -chat[(i - nb, j - nb)],
+        });
+        let eig = a.eigen().map_err(|_| ModalError::NoConvergence)?;
+        let s_all = eig.S();
+        let u = eig.U();
+        let tol = 1e-9 * scale;
+        let mut real_ones: Vec<(f64, usize)> = Vec::new();
+        for idx in 0..2 * nb {
+            let s = s_all[idx];
+            if s.im > tol {
+                raw.push((s, (0..nb).map(|r| u[(r, idx)]).collect()));
+            } else if s.im.abs() <= tol {
+                real_ones.push((s.re, idx));
+            }
+        }
+        // real eigenvalues come in pairs per mode (zero-frequency, overdamped or divergent)
+        real_ones.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for pair in real_ones.chunks(2) {
+            let (re, idx) = pair.iter().copied().fold(pair[0], |a, b| if b.0 > a.0 { b } else { a });
+            raw.push((c64::new(re, 0.0), (0..nb).map(|r| u[(r, idx)]).collect()));
+        }
+    }
+    let mut modes: Vec<Mode> = raw
+        .into_iter()
+        .map(|(s, eta)| {
+            let mut shape = vec![c64::new(0.0, 0.0); n];
+            for (r, sh) in shape.iter_mut().enumerate() {
+                for (j, e) in eta.iter().enumerate() {
+                    *sh += *e * phi[(r, j)];
+                }
+            }
+            let (imax, _) = shape.iter().enumerate().fold((0, 0.0), |a, (i, z)| if z.norm() > a.1 { (i, z.norm()) } else { a });
+            let piv = shape[imax];
+            if piv.norm() > 0.0 {
+                shape.iter_mut().for_each(|z| *z /= piv);
+            }
+            let fr = fractions(model, &shape);
+            let mag = s.norm();
+            let damping_ratio = if s.im.abs() > 0.0 { -s.re / mag } else if s.re > 0.0 { -1.0 } else if s.re < 0.0 { 1.0 } else { 0.0 };
+            Mode { frequency_hz: s.im.abs() / (2.0 * std::f64::consts::PI), damping_ratio, eigenvalue: s, shape, fractions: fr, kind: fr.kind() }
+        })
+        .collect();
+    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+    modes.truncate(count.min(modes.len()));
+    Ok(modes)
+}
+
+/// Tip node motion of a mode (translation, rotation) in the root frame.
+pub fn tip_motion(model: &FfrModel, shape: &[c64]) -> ([c64; 3], [c64; 3]) {
+    let k = model.mesh.nodes.len() - 1;
+    let g = |d: usize| model.dof[6 * k + d].map(|i| shape[i]).unwrap_or(c64::new(0.0, 0.0));
+    ([g(0), g(1), g(2)], [g(3), g(4), g(5)])
+}
+
+/// Unit vector helper for tests and callers.
+pub fn axis(v: Vector3<f64>) -> Vector3<f64> {
+    v.normalize()
+}
