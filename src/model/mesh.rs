@@ -7,7 +7,7 @@
 //! the section about t, positive leading edge up.
 
 use super::blade::{Blade, Discretisation, Section};
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// One straight element between two nodes.
 #[derive(Clone, Debug)]
@@ -65,7 +65,7 @@ impl Mesh {
         let station_s = blade.station_arc_lengths();
         let length = *station_s.last().unwrap_or(&0.0);
         let fractions: Vec<f64> = match &blade.discretisation {
-            Discretisation::Uniform(n) => (0..=*n).map(|i| i as f64 / *n as f64).collect(),
+            Discretisation::Uniform(n) => uniform_fractions(*n, &pts, &station_s),
             Discretisation::Boundaries(b) => b.clone(),
         };
         let node_s: Vec<f64> = fractions.iter().map(|f| f * length).collect();
@@ -83,12 +83,11 @@ impl Mesh {
                     Matrix3::from_columns(&[t, c, t.cross(&c)])
                 }
                 Some(f) => {
+                    // minimal rotation taking t₀ into t, applied to ĉ ⊥ t₀:
+                    // R ĉ = ĉ − (t·ĉ) (t₀ + t) / (1 + t₀·t)  (t₀·t > 0 by validation)
                     let t0 = f.column(0).into_owned();
-                    let rot = Rotation3::rotation_between(&t0, &t).unwrap_or_else(|| {
-                        // anti-parallel tangents are rejected by validation; keep a frame anyway
-                        Rotation3::from_axis_angle(&Unit::new_normalize(f.column(2).into_owned()), std::f64::consts::PI)
-                    });
-                    let c = rot * f.column(1).into_owned();
+                    let c0 = f.column(1).into_owned();
+                    let c = c0 - (t.dot(&c0) / (1.0 + t0.dot(&t))) * (t0 + t);
                     let c = (c - t * c.dot(&t)).normalize();
                     Matrix3::from_columns(&[t, c, t.cross(&c)])
                 }
@@ -130,4 +129,50 @@ fn polyline_point(pts: &[Vector3<f64>], s_pts: &[f64], s: f64) -> Vector3<f64> {
     .min(n - 2);
     let t = ((s - s_pts[i]) / (s_pts[i + 1] - s_pts[i])).clamp(0.0, 1.0);
     pts[i] + (pts[i + 1] - pts[i]) * t
+}
+
+/// Kinks sharper than this (rad) become element boundaries.
+pub const KINK_ANGLE: f64 = 1e-6;
+
+/// Element boundaries for `n` elements of (nearly) equal length that never cut a kink of the
+/// axis: each straight run between kinks gets elements in proportion to its length (at least
+/// one), equal within the run.
+fn uniform_fractions(n: usize, pts: &[Vector3<f64>], s: &[f64]) -> Vec<f64> {
+    let len = s[s.len() - 1];
+    let mut breaks = vec![0.0];
+    for i in 1..pts.len() - 1 {
+        let a = (pts[i] - pts[i - 1]).normalize();
+        let b = (pts[i + 1] - pts[i]).normalize();
+        if a.cross(&b).norm() > KINK_ANGLE {
+            breaks.push(s[i]);
+        }
+    }
+    breaks.push(len);
+    let runs: Vec<f64> = breaks.windows(2).map(|w| w[1] - w[0]).collect();
+    let mut counts: Vec<usize> = runs.iter().map(|r| ((n as f64 * r / len).round() as usize).max(1)).collect();
+    // adjust to the requested total where possible, taking from / giving to the longest runs
+    loop {
+        let total: usize = counts.iter().sum();
+        if total == n.max(runs.len()) {
+            break;
+        }
+        let per = |k: usize, c: &[usize]| runs[k] / c[k] as f64;
+        if total < n {
+            let k = (0..runs.len()).max_by(|&a, &b| per(a, &counts).total_cmp(&per(b, &counts))).unwrap_or(0);
+            counts[k] += 1;
+        } else {
+            let k = (0..runs.len()).filter(|&k| counts[k] > 1).min_by(|&a, &b| per(a, &counts).total_cmp(&per(b, &counts)));
+            match k {
+                Some(k) => counts[k] -= 1,
+                None => break,
+            }
+        }
+    }
+    let mut f = vec![0.0];
+    for (k, c) in counts.iter().enumerate() {
+        for j in 1..=*c {
+            f.push((breaks[k] + runs[k] * j as f64 / *c as f64) / len);
+        }
+    }
+    f
 }
