@@ -1,2 +1,230 @@
-//! The `ffr-blade` command line (filled in below).
-pub fn run() -> std::process::ExitCode { std::process::ExitCode::SUCCESS }
+//! The `ffr-blade` command line: Campbell diagrams, mode tables.
+
+mod plot;
+
+use crate::io::blade_or_default;
+use crate::model::campbell::{campbell, label_modes, Campbell};
+use crate::model::modal::modes_at;
+use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, ModelOptions, Projection};
+use clap::{Args, Parser, Subcommand};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "ffr-blade", version, about = "Helicopter rotor blade as a floating-frame FE beam: modes, Campbell diagrams, FMU")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args)]
+struct ModelArgs {
+    /// Blade file: TOML (docs/blade-format.md) or a BModes `.bmi` deck. Default: the embedded blade.
+    blade: Option<PathBuf>,
+    /// Projection of the inertial loads onto the flexible DOFs.
+    #[arg(long, default_value = "complemented", value_parser = parse_projection)]
+    inertial_loads: Projection,
+    /// Override the blade file's element count (uniform elements).
+    #[arg(long)]
+    elements: Option<usize>,
+    /// Number of modes.
+    #[arg(long, default_value_t = 10)]
+    modes: usize,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Campbell diagram: modes over a range of rotor speeds, tracked by MAC.
+    Campbell {
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Rotor speeds START:STOP:N in rpm (default 0 to 120 % of nominal, 13 speeds).
+        #[arg(long)]
+        rpm: Option<String>,
+        /// Write the table as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Write the diagram as SVG.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Overlay both projections (complemented and translational) in CSV and plot.
+        #[arg(long)]
+        compare: bool,
+    },
+    /// Mode table at one rotor speed.
+    Modes {
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Rotor speed in rpm (default: the blade's nominal speed).
+        #[arg(long)]
+        rpm: Option<f64>,
+    },
+    /// Check a blade file and print a summary.
+    Check {
+        /// Blade file (TOML or .bmi). Default: the embedded blade.
+        blade: Option<PathBuf>,
+    },
+}
+
+fn parse_projection(s: &str) -> Result<Projection, String> {
+    s.parse()
+}
+
+fn rad_per_s(rpm: f64) -> f64 {
+    rpm * std::f64::consts::PI / 30.0
+}
+
+/// Parses START:STOP:N (rpm) into speeds in rad/s.
+pub fn parse_rpm_range(s: &str) -> Result<Vec<f64>, String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() != 3 {
+        return Err(format!("--rpm `{s}`: expected START:STOP:N, e.g. 0:500:13"));
+    }
+    let a: f64 = parts[0].trim().parse().map_err(|_| format!("--rpm: START `{}` is not a number", parts[0]))?;
+    let b: f64 = parts[1].trim().parse().map_err(|_| format!("--rpm: STOP `{}` is not a number", parts[1]))?;
+    let n: usize = parts[2].trim().parse().map_err(|_| format!("--rpm: N `{}` is not a positive integer", parts[2]))?;
+    if !(a.is_finite() && b.is_finite()) || a < 0.0 || b < a || n == 0 || n > 10_000 || (n > 1 && b == a) {
+        return Err(format!("--rpm `{s}`: need 0 ≤ START < STOP and 1 ≤ N ≤ 10000"));
+    }
+    Ok((0..n).map(|i| rad_per_s(if n == 1 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 })).collect())
+}
+
+fn load(args: &ModelArgs) -> Result<Blade, String> {
+    let mut blade = blade_or_default(args.blade.as_deref()).map_err(|e| e.to_string())?;
+    if let Some(n) = args.elements {
+        blade.discretisation = Discretisation::Uniform(n);
+        let v = blade.validate();
+        if !v.is_empty() {
+            return Err(v.iter().map(|x| format!("--elements: {x}")).collect::<Vec<_>>().join("\n"));
+        }
+    }
+    if args.modes == 0 {
+        return Err("--modes must be at least 1".into());
+    }
+    Ok(blade)
+}
+
+fn model(blade: &Blade, projection: Projection) -> FfrModel {
+    FfrModel::new(blade, ModelOptions { projection, geometric_stiffness: true })
+}
+
+/// The CSV of one or more Campbell diagrams (one row per speed and line).
+pub fn campbell_csv(sets: &[(Projection, &Campbell)]) -> String {
+    let mut out = String::from("rpm,speed_rad_s,mode,frequency_hz,frequency_per_rev,damping_ratio,label,line,flap,lag,torsion,axial,mac,projection\n");
+    for (proj, c) in sets {
+        for (si, w) in c.speeds.iter().enumerate() {
+            for (li, line) in c.lines.iter().enumerate() {
+                if let Some(p) = line.points.get(si) {
+                    let per_rev = if *w > 0.0 { p.frequency_hz * 2.0 * std::f64::consts::PI / w } else { f64::NAN };
+                    let _ = writeln!(
+                        out,
+                        "{:.6},{:.6},{},{:.8},{},{:.6e},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
+                        w * 30.0 / std::f64::consts::PI,
+                        w,
+                        li + 1,
+                        p.frequency_hz,
+                        if per_rev.is_finite() { format!("{per_rev:.6}") } else { String::new() },
+                        p.damping_ratio,
+                        p.label,
+                        line.label,
+                        p.fractions.flap,
+                        p.fractions.lag,
+                        p.fractions.torsion,
+                        p.fractions.axial,
+                        p.mac,
+                        proj
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>, compare: bool) -> Result<(), String> {
+    let blade = load(m)?;
+    let nominal = blade.rotor.nominal_speed;
+    let speeds = match rpm {
+        Some(s) => parse_rpm_range(s)?,
+        None => {
+            let top = if nominal > 0.0 { 1.2 * nominal * 30.0 / std::f64::consts::PI } else { 100.0 };
+            parse_rpm_range(&format!("0:{top}:13"))?
+        }
+    };
+    let projections: Vec<Projection> = if compare {
+        vec![m.inertial_loads, if m.inertial_loads == Projection::Complemented { Projection::Translational } else { Projection::Complemented }]
+    } else {
+        vec![m.inertial_loads]
+    };
+    let mut results = Vec::new();
+    for p in &projections {
+        let fm = model(&blade, *p);
+        let c = campbell(&fm, &blade.rotor, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
+        results.push((*p, c));
+    }
+    let table: Vec<(Projection, &Campbell)> = results.iter().map(|(p, c)| (*p, c)).collect();
+    let text = campbell_csv(&table);
+    match csv {
+        Some(path) => std::fs::write(path, &text).map_err(|e| format!("cannot write {}: {e}", path.display()))?,
+        None if plot_path.is_none() => print!("{text}"),
+        None => {}
+    }
+    if let Some(path) = plot_path {
+        let names: Vec<String> = results.iter().map(|(p, _)| p.to_string()).collect();
+        let sets: Vec<plot::Curves> = results.iter().zip(&names).enumerate().map(|(i, ((_, c), n))| plot::Curves { campbell: c, name: n, dashed: i > 0 }).collect();
+        plot::campbell_svg(path, &format!("Campbell diagram: {}", blade.name), &sets, nominal)?;
+    }
+    Ok(())
+}
+
+fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
+    let blade = load(m)?;
+    let speed = match rpm {
+        Some(r) if r.is_finite() && r >= 0.0 => rad_per_s(r),
+        Some(r) => return Err(format!("--rpm {r}: must be a non-negative number")),
+        None => blade.rotor.nominal_speed,
+    };
+    let fm = model(&blade, m.inertial_loads);
+    let modes = modes_at(&fm, &steady_rotation(&blade.rotor, speed), m.modes).map_err(|e| e.to_string())?;
+    let labels = label_modes(&modes);
+    println!("{}", blade.name);
+    println!("rotor speed {:.3} rpm ({:.4} rad/s), {} elements, {} DOFs, inertial loads {}", speed * 30.0 / std::f64::consts::PI, speed, fm.mesh.elements.len(), fm.n, m.inertial_loads);
+    println!("{:>4}  {:>12}  {:>10}  {:>10}  {:<11} {:>5} {:>5} {:>5} {:>5}", "mode", "freq (Hz)", "per rev", "damping", "label", "flap", "lag", "tors", "axial");
+    for (i, (md, l)) in modes.iter().zip(labels).enumerate() {
+        let per_rev = if speed > 0.0 { format!("{:10.4}", md.frequency_hz * 2.0 * std::f64::consts::PI / speed) } else { format!("{:>10}", "-") };
+        println!(
+            "{:>4}  {:>12.5}  {}  {:>10.5}  {:<11} {:>5.2} {:>5.2} {:>5.2} {:>5.2}",
+            i + 1, md.frequency_hz, per_rev, md.damping_ratio, l, md.fractions.flap, md.fractions.lag, md.fractions.torsion, md.fractions.axial
+        );
+    }
+    Ok(())
+}
+
+fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
+    let blade = blade_or_default(path.map(|p| p.as_path())).map_err(|e| e.to_string())?;
+    let fm = model(&blade, Projection::Complemented);
+    println!("{}: valid", blade.name);
+    println!("  length {:.4} m along the axis, {} stations, {} point masses", fm.mesh.length, blade.stations.len(), blade.point_masses.len());
+    println!("  mass {:.4} kg, first moment about the root {:.4} kg·m", fm.total_mass, fm.first_moment.x);
+    println!("  {} elements, {} free DOFs, root {:?}", fm.mesh.elements.len(), fm.n, blade.root);
+    println!("  hub radius {} m, nominal speed {} rad/s ({:.2} rpm)", blade.rotor.hub_radius, blade.rotor.nominal_speed, blade.rotor.nominal_speed * 30.0 / std::f64::consts::PI);
+    Ok(())
+}
+
+/// Entry point of the binary.
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    let r = match &cli.command {
+        Command::Campbell { model, rpm, csv, plot, compare } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare),
+        Command::Modes { model, rpm } => run_modes(model, *rpm),
+        Command::Check { blade } => run_check(blade.as_ref()),
+    };
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -19,12 +19,18 @@ pub struct LinePoint {
     pub fractions: Fractions,
     /// MAC with the line's previous point (1 at the first speed).
     pub mac: f64,
+    /// Character at this speed.
+    pub kind: ModeKind,
+    /// Kind and ordinal at this speed among the lines (by frequency), e.g. "lag 1".
+    pub label: String,
 }
 
 /// A Campbell line: one mode followed across the speeds.
 #[derive(Clone, Debug)]
 pub struct Line {
-    /// e.g. "flap 1", "torsion 1": kind and ordinal at the first speed.
+    /// The line's name: kind and ordinal at the first speed, e.g. "flap 1". Where modes
+    /// couple and veer, the line keeps its name while its character (the points' labels)
+    /// changes.
     pub label: String,
     pub kind: ModeKind,
     pub points: Vec<LinePoint>,
@@ -50,6 +56,23 @@ pub fn label_modes(modes: &[Mode]) -> Vec<String> {
         .collect()
 }
 
+fn point(m: &Mode, mac: f64) -> LinePoint {
+    LinePoint { frequency_hz: m.frequency_hz, damping_ratio: m.damping_ratio, fractions: m.fractions, mac, kind: m.kind, label: String::new() }
+}
+
+/// Labels the points at speed index `si` by kind and frequency order.
+fn relabel(lines: &mut [Line], si: usize) {
+    let mut order: Vec<usize> = (0..lines.len()).filter(|&l| lines[l].points.len() > si).collect();
+    order.sort_by(|&a, &b| lines[a].points[si].frequency_hz.total_cmp(&lines[b].points[si].frequency_hz));
+    let mut count: BTreeMap<ModeKind, usize> = BTreeMap::new();
+    for l in order {
+        let p = &mut lines[l].points[si];
+        let c = count.entry(p.kind).or_insert(0);
+        *c += 1;
+        p.label = format!("{} {}", p.kind.name(), c);
+    }
+}
+
 /// Campbell diagram of `count` lines over `speeds` (rad/s).
 pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -> Result<Campbell, ModalError> {
     let mass = model.mass.to_dense();
@@ -65,10 +88,11 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
                 lines.push(Line {
                     label,
                     kind: m.kind,
-                    points: vec![LinePoint { frequency_hz: m.frequency_hz, damping_ratio: m.damping_ratio, fractions: m.fractions, mac: 1.0 }],
+                    points: vec![point(m, 1.0)],
                 });
                 last.push(m.shape.clone());
             }
+            relabel(&mut lines, 0);
             continue;
         }
         let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
@@ -87,9 +111,10 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
             line_done[li] = true;
             cand_used[ci] = true;
             let m = &cand[ci];
-            lines[li].points.push(LinePoint { frequency_hz: m.frequency_hz, damping_ratio: m.damping_ratio, fractions: m.fractions, mac: v });
+            lines[li].points.push(point(m, v));
             last[li] = m.shape.clone();
         }
+        relabel(&mut lines, si);
     }
     Ok(Campbell { speeds: speeds.to_vec(), lines })
 }

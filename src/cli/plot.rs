@@ -1,0 +1,121 @@
+//! SVG Campbell diagram: frequency against rotor speed, per-rev lines, labelled modes.
+
+use crate::model::campbell::Campbell;
+use crate::model::modal::ModeKind;
+use plotters::prelude::*;
+use std::path::Path;
+
+fn color(kind: ModeKind) -> RGBColor {
+    match kind {
+        ModeKind::Flap => RGBColor(31, 119, 180),
+        ModeKind::Lag => RGBColor(44, 160, 44),
+        ModeKind::Torsion => RGBColor(214, 39, 40),
+        ModeKind::Axial => RGBColor(148, 103, 189),
+    }
+}
+
+/// One set of Campbell lines to draw, with its legend name; `dashed` for the comparison set.
+pub struct Curves<'a> {
+    pub campbell: &'a Campbell,
+    pub name: &'a str,
+    pub dashed: bool,
+}
+
+/// Writes the Campbell diagram. `nominal` (rad/s) is marked with a vertical line.
+pub fn campbell_svg(path: &Path, title: &str, sets: &[Curves], nominal: f64) -> Result<(), String> {
+    let rpm = |w: f64| w * 30.0 / std::f64::consts::PI;
+    let first = sets.first().ok_or("nothing to plot")?;
+    let speeds = &first.campbell.speeds;
+    let x0 = rpm(*speeds.first().ok_or("no speeds")?);
+    let x1 = rpm(*speeds.last().ok_or("no speeds")?).max(x0 + 1e-9);
+    let fmax = sets
+        .iter()
+        .flat_map(|s| s.campbell.lines.iter().flat_map(|l| l.points.iter().map(|p| p.frequency_hz)))
+        .fold(0.0, f64::max)
+        * 1.08;
+    let fmax = if fmax > 0.0 { fmax } else { 1.0 };
+    let root = SVGBackend::new(path, (1000, 720)).into_drawing_area();
+    let e = |x: String| format!("cannot draw the plot: {x}");
+    root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(16)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
+        .right_y_label_area_size(20)
+        .build_cartesian_2d(x0..x1, 0.0..fmax)
+        .map_err(|x| e(x.to_string()))?;
+    chart
+        .configure_mesh()
+        .x_desc("rotor speed (rpm)")
+        .y_desc("frequency (Hz)")
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|x| e(x.to_string()))?;
+    // per-rev lines: f = k Ω / 2π
+    let per_rev_max = (fmax / (x1 / 60.0)).ceil() as usize;
+    let grey = RGBColor(170, 170, 170);
+    for k in 1..=per_rev_max.min(40) {
+        let kk = k as f64;
+        let f_end = kk * x1 / 60.0;
+        chart
+            .draw_series(DashedLineSeries::new(vec![(x0, kk * x0 / 60.0), (x1, f_end)], 4, 4, grey.stroke_width(1)))
+            .map_err(|x| e(x.to_string()))?;
+        let (lx, ly) = if f_end <= fmax { (x1, f_end) } else { (fmax * 60.0 / kk, fmax) };
+        chart
+            .draw_series(std::iter::once(Text::new(format!("{k}/rev"), (lx - 0.03 * (x1 - x0), ly * 0.985), ("sans-serif", 12).into_font().color(&grey))))
+            .map_err(|x| e(x.to_string()))?;
+    }
+    if nominal > 0.0 && rpm(nominal) >= x0 && rpm(nominal) <= x1 {
+        let r = rpm(nominal);
+        chart
+            .draw_series(DashedLineSeries::new(vec![(r, 0.0), (r, fmax)], 8, 4, BLACK.mix(0.5).stroke_width(1)))
+            .map_err(|x| e(x.to_string()))?;
+        chart
+            .draw_series(std::iter::once(Text::new("nominal", (r, fmax * 0.97), ("sans-serif", 12))))
+            .map_err(|x| e(x.to_string()))?;
+    }
+    for set in sets {
+        for line in &set.campbell.lines {
+            let pts: Vec<(f64, f64)> = set.campbell.speeds.iter().zip(&line.points).map(|(w, p)| (rpm(*w), p.frequency_hz)).collect();
+            // each segment in the colour of the mode's character at its end: a line that
+            // veers into another family changes colour
+            for (k, seg) in pts.windows(2).enumerate() {
+                let c = color(line.points[k + 1].kind);
+                if set.dashed {
+                    chart.draw_series(DashedLineSeries::new(seg.to_vec(), 7, 5, c.stroke_width(2))).map_err(|x| e(x.to_string()))?;
+                } else {
+                    chart.draw_series(LineSeries::new(seg.to_vec(), c.stroke_width(3))).map_err(|x| e(x.to_string()))?;
+                }
+            }
+            if !set.dashed {
+                chart
+                    .draw_series(pts.iter().zip(&line.points).map(|(p, lp)| Circle::new(*p, 3, color(lp.kind).filled())))
+                    .map_err(|x| e(x.to_string()))?;
+                if let (Some(&(x, y)), Some(lp)) = (pts.last(), line.points.last()) {
+                    chart
+                        .draw_series(std::iter::once(Text::new(lp.label.clone(), (x - 0.09 * (x1 - x0), y + 0.012 * fmax), ("sans-serif", 13).into_font().color(&color(lp.kind)))))
+                        .map_err(|x| e(x.to_string()))?;
+                }
+            }
+        }
+    }
+    if sets.len() > 1 {
+        for (i, set) in sets.iter().enumerate() {
+            let y = fmax * (0.95 - 0.045 * i as f64);
+            let xa = x0 + 0.03 * (x1 - x0);
+            let xb = x0 + 0.09 * (x1 - x0);
+            let style = BLACK.stroke_width(2);
+            if set.dashed {
+                chart.draw_series(DashedLineSeries::new(vec![(xa, y), (xb, y)], 7, 5, style)).map_err(|x| e(x.to_string()))?;
+            } else {
+                chart.draw_series(LineSeries::new(vec![(xa, y), (xb, y)], style)).map_err(|x| e(x.to_string()))?;
+            }
+            chart
+                .draw_series(std::iter::once(Text::new(format!("S = {}", set.name), (xb + 0.01 * (x1 - x0), y + 0.012 * fmax), ("sans-serif", 14))))
+                .map_err(|x| e(x.to_string()))?;
+        }
+    }
+    root.present().map_err(|x| e(x.to_string()))?;
+    Ok(())
+}
