@@ -9,8 +9,8 @@
 
 use super::ffr::{DampingMatrix, FfrModel, HubMotion};
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, Par, Side};
-use nalgebra::Vector3;
 
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum ModalError {
@@ -63,6 +63,8 @@ impl Fractions {
 pub struct Mode {
     /// Damped frequency |Im s| / 2π (Hz).
     pub frequency_hz: f64,
+    /// Undamped natural frequency |s| / 2π (Hz); modes are sorted by it.
+    pub natural_hz: f64,
     /// Damping ratio −Re s / |s| (negative: unstable).
     pub damping_ratio: f64,
     /// Eigenvalue s (1/s).
@@ -157,14 +159,27 @@ pub fn mac(m: &Mat<f64>, a: &[c64], b: &[c64]) -> f64 {
     }
 }
 
+/// Size of the undamped modal basis used for the gyroscopic/damped problem when `count`
+/// modes are wanted. With the quasi-static correction for the truncated modes this changes
+/// the wanted frequencies by < 1e-5 (checked against the full basis in tests/modal_basis.rs).
+pub fn default_basis(n: usize, count: usize) -> usize {
+    n.min((2 * count + 12).max(30))
+}
+
 /// The `count` lowest modes of the blade linearised around the steady hub motion (ω̇ = 0).
 pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Vec<Mode>, ModalError> {
+    modes_with_basis(model, motion, count, default_basis(model.n, count))
+}
+
+/// As [`modes_at`] with an explicit basis size `basis` (clamped to 1..=n); `basis = n` solves
+/// the full state-space problem.
+pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basis: usize) -> Result<Vec<Mode>, ModalError> {
     let n = model.n;
     let k = model.stiffness(motion).to_dense();
     let m = model.mass.to_dense();
     let ks = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
     let (lam, phi) = symmetric_eigen(&ks, &m)?;
-    let nb = n.min((3 * count + 10).max(40));
+    let nb = basis.clamp(1, n);
     let mut c = model.gyroscopic(&motion.omega).to_dense();
     match &model.damping {
         DampingMatrix::None => {}
@@ -173,46 +188,108 @@ pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Ve
     }
     let pb = phi.subcols(0, nb);
     let chat = pb.transpose() * &c * pb;
+    // Quasi-static correction for the truncated modes T: they follow the retained ones as
+    // η_T ≈ −s Λ_T⁻¹ Ĉ_TR η_R, which adds the mass ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR to the retained
+    // equations: s² (I + ΔM) η + s Ĉ η + Λ η = 0.
+    let mut mr = Mat::<f64>::identity(nb, nb);
+    if nb < n {
+        let pt = phi.subcols(nb, n - nb);
+        let c_rt = pb.transpose() * &c * pt;
+        let c_tr = pt.transpose() * &c * pb;
+        for t in 0..n - nb {
+            let l = lam[nb + t];
+            if l > 0.0 {
+                for i in 0..nb {
+                    let a = c_rt[(i, t)] / l;
+                    if a != 0.0 {
+                        for k in 0..nb {
+                            mr[(i, k)] -= a * c_tr[(t, k)];
+                        }
+                    }
+                }
+            }
+        }
+    }
     let scale: f64 = lam[..nb].iter().map(|l| l.abs()).fold(0.0, f64::max).sqrt().max(1e-300);
     let coupled = (0..nb).any(|i| (0..nb).any(|j| chat[(i, j)].abs() > 1e-13 * scale));
-    let mut raw: Vec<(c64, Vec<c64>)> = Vec::new();
+    // candidates: (eigenvalue, natural frequency ω_n (rad/s), damping ratio, η)
+    let mut raw: Vec<(c64, f64, f64, Vec<c64>)> = Vec::new();
     if !coupled {
         for i in 0..nb {
-            let s = if lam[i] >= 0.0 { c64::new(0.0, lam[i].sqrt()) } else { c64::new(-lam[i].sqrt(), 0.0) };
             let mut eta = vec![c64::new(0.0, 0.0); nb];
             eta[i] = c64::new(1.0, 0.0);
-            raw.push((s, eta));
+            if lam[i] >= 0.0 {
+                raw.push((c64::new(0.0, lam[i].sqrt()), lam[i].sqrt(), 0.0, eta));
+            } else {
+                raw.push((c64::new((-lam[i]).sqrt(), 0.0), (-lam[i]).sqrt(), -1.0, eta));
+            }
         }
     } else {
+        // Balanced state u = d η, v = η̇ with dᵢ = sqrt|λᵢ| (all entries of the order of the
+        // frequencies, which the QR iteration needs far fewer sweeps for):
+        // u̇ = d v,  v̇ = −M_r⁻¹ (Λ d⁻¹ u + Ĉ v).
+        let floor = 1e-12 * scale;
+        let d: Vec<f64> = lam[..nb].iter().map(|l| l.abs().sqrt().max(floor)).collect();
+        let rhs = Mat::from_fn(nb, 2 * nb, |i, j| if j < nb { if i == j { lam[j] / d[j] } else { 0.0 } } else { chat[(i, j - nb)] });
+        let minv_rhs = mr.partial_piv_lu().solve(&rhs);
         let a = Mat::from_fn(2 * nb, 2 * nb, |i, j| match (i < nb, j < nb) {
             (true, true) => 0.0,
-            (true, false) => if j - nb == i { 1.0 } else { 0.0 },
-            (false, true) => if i - nb == j { -lam[j] } else { 0.0 },
-            (false, false) => -chat[(i - nb, j - nb)],
+            (true, false) => if j - nb == i { d[i] } else { 0.0 },
+            (false, _) => -minv_rhs[(i - nb, j)],
         });
         let eig = a.eigen().map_err(|_| ModalError::NoConvergence)?;
         let s_all = eig.S();
         let u = eig.U();
         let tol = 1e-9 * scale;
-        let mut real_ones: Vec<(f64, usize)> = Vec::new();
+        let mut real_ones: Vec<(f64, Vec<c64>)> = Vec::new();
         for idx in 0..2 * nb {
             let s = s_all[idx];
+            let eta: Vec<c64> = (0..nb).map(|r| u[(r, idx)] / d[r]).collect();
             if s.im > tol {
-                raw.push((s, (0..nb).map(|r| u[(r, idx)]).collect()));
+                raw.push((s, s.norm(), -s.re / s.norm(), eta));
             } else if s.im.abs() <= tol {
-                real_ones.push((s.re, idx));
+                real_ones.push((s.re, eta));
             }
         }
-        // real eigenvalues come in pairs per mode (zero-frequency, overdamped or divergent)
-        real_ones.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for pair in real_ones.chunks(2) {
-            let (re, idx) = pair.iter().copied().fold(pair[0], |a, b| if b.0 > a.0 { b } else { a });
-            raw.push((c64::new(re, 0.0), (0..nb).map(|r| u[(r, idx)]).collect()));
+        // Real eigenvalues: a zero-frequency (double root), overdamped or divergent mode
+        // gives two of them with parallel η; pair those, keep the rest single.
+        let cosine = |a: &[c64], b: &[c64]| {
+            let d: c64 = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
+            let na: f64 = a.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+            let nb_: f64 = b.iter().map(|x| x.norm_sqr()).sum::<f64>().sqrt();
+            d.norm() / (na * nb_).max(f64::MIN_POSITIVE)
+        };
+        let mut used = vec![false; real_ones.len()];
+        for i in 0..real_ones.len() {
+            if used[i] {
+                continue;
+            }
+            used[i] = true;
+            let partner = (i + 1..real_ones.len()).filter(|&j| !used[j]).max_by(|&x, &y| {
+                cosine(&real_ones[i].1, &real_ones[x].1).total_cmp(&cosine(&real_ones[i].1, &real_ones[y].1))
+            });
+            let s1 = real_ones[i].0;
+            match partner.filter(|&j| cosine(&real_ones[i].1, &real_ones[j].1) > 0.95) {
+                Some(j) => {
+                    used[j] = true;
+                    let s2 = real_ones[j].0;
+                    let p = s1 * s2;
+                    let wn = p.abs().sqrt();
+                    let zeta = if p > 0.0 { -(s1 + s2) / (2.0 * wn) } else if p < 0.0 { -1.0 } else { 0.0 };
+                    // shape of the slower root
+                    let (s, eta) = if s1.abs() <= s2.abs() { (s1, real_ones[i].1.clone()) } else { (s2, real_ones[j].1.clone()) };
+                    raw.push((c64::new(s, 0.0), wn, zeta, eta));
+                }
+                None => raw.push((c64::new(s1, 0.0), s1.abs(), if s1 > 0.0 { -1.0 } else { 1.0 }, real_ones[i].1.clone())),
+            }
         }
     }
-    let mut modes: Vec<Mode> = raw
+    // lowest natural frequency first
+    raw.sort_by(|a, b| a.1.total_cmp(&b.1));
+    raw.truncate(count.min(raw.len()));
+    let modes: Vec<Mode> = raw
         .into_iter()
-        .map(|(s, eta)| {
+        .map(|(s, wn, damping_ratio, eta)| {
             let mut shape = vec![c64::new(0.0, 0.0); n];
             for (r, sh) in shape.iter_mut().enumerate() {
                 for (j, e) in eta.iter().enumerate() {
@@ -225,13 +302,17 @@ pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Ve
                 shape.iter_mut().for_each(|z| *z /= piv);
             }
             let fr = fractions(model, &shape);
-            let mag = s.norm();
-            let damping_ratio = if s.im.abs() > 0.0 { -s.re / mag } else if s.re > 0.0 { -1.0 } else if s.re < 0.0 { 1.0 } else { 0.0 };
-            Mode { frequency_hz: s.im.abs() / (2.0 * std::f64::consts::PI), damping_ratio, eigenvalue: s, shape, fractions: fr, kind: fr.kind() }
+            Mode {
+                frequency_hz: s.im.abs() / (2.0 * std::f64::consts::PI),
+                natural_hz: wn / (2.0 * std::f64::consts::PI),
+                damping_ratio,
+                eigenvalue: s,
+                shape,
+                fractions: fr,
+                kind: fr.kind(),
+            }
         })
         .collect();
-    modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    modes.truncate(count.min(modes.len()));
     Ok(modes)
 }
 
@@ -240,9 +321,4 @@ pub fn tip_motion(model: &FfrModel, shape: &[c64]) -> ([c64; 3], [c64; 3]) {
     let k = model.mesh.nodes.len() - 1;
     let g = |d: usize| model.dof[6 * k + d].map(|i| shape[i]).unwrap_or(c64::new(0.0, 0.0));
     ([g(0), g(1), g(2)], [g(3), g(4), g(5)])
-}
-
-/// Unit vector helper for tests and callers.
-pub fn axis(v: Vector3<f64>) -> Vector3<f64> {
-    v.normalize()
 }
