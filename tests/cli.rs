@@ -1,0 +1,79 @@
+//! The `ffr-blade` command line, run as a user would.
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_ffr-blade"))
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("ffr-blade-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn campbell_writes_csv_and_svg_for_the_embedded_blade() {
+    let (csv, svg) = (tmp("c.csv"), tmp("c.svg"));
+    let out = bin().args(["campbell", "--rpm", "0:500:6", "--modes", "6", "--compare", "--csv"]).arg(&csv).arg("--plot").arg(&svg).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in ["rpm", "mode", "frequency_hz", "damping_ratio", "label"] {
+        assert!(header.contains(&col), "column {col} missing: {header:?}");
+    }
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    // 6 speeds × 6 modes × 2 projections
+    assert_eq!(rows.len(), 72);
+    let fcol = header.iter().position(|c| *c == "frequency_hz").unwrap();
+    assert!(rows.iter().all(|r| r[fcol].parse::<f64>().unwrap() > 0.0));
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg") && svg_text.contains("rotor speed (rpm)") && svg_text.contains("1/rev") && svg_text.contains("torsion"));
+    assert!(svg_text.contains("S = translational"), "comparison legend missing");
+}
+
+#[test]
+fn campbell_of_a_bmodes_deck_reproduces_wright_at_6_rad_s() {
+    let deck = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/bmodes/03_rotating_uniform_blade/rotating_blade.bmi");
+    // 57.29578 rpm = 6 rad/s; Wright/Bir flap 1 = 7.360 rad/s = 1.17138 Hz
+    let out = bin().arg("campbell").arg(&deck).args(["--rpm", "57.29578:57.29578:1", "--modes", "3"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let first = text.lines().nth(1).unwrap();
+    let f: f64 = first.split(',').nth(3).unwrap().parse().unwrap();
+    assert!((f * 2.0 * std::f64::consts::PI - 7.360).abs() < 0.005 * 7.360, "{first}");
+    assert!(first.contains("flap 1"));
+}
+
+#[test]
+fn modes_prints_a_table() {
+    let out = bin().args(["modes", "--rpm", "424", "--modes", "5"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("freq (Hz)") && text.contains("flap 1") && text.contains("lag 1"), "{text}");
+    assert_eq!(text.lines().filter(|l| l.trim_start().chars().next().is_some_and(|c| c.is_ascii_digit())).count(), 5, "{text}");
+}
+
+#[test]
+fn bad_arguments_and_files_fail_with_a_message() {
+    for args in [
+        vec!["campbell", "--rpm", "500:0:3"],
+        vec!["campbell", "--rpm", "a:b:c"],
+        vec!["campbell", "--inertial-loads", "sideways"],
+        vec!["modes", "--modes", "0"],
+        vec!["modes", "--elements", "0"],
+        vec!["modes", "/nonexistent/blade.toml"],
+    ] {
+        let out = bin().args(&args).output().unwrap();
+        assert!(!out.status.success(), "{args:?} should fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.is_empty() && !err.contains("panicked"), "{args:?}: {err}");
+    }
+    let bad = tmp("bad.toml");
+    std::fs::write(&bad, ffr_blade::io::DEFAULT_BLADE_TOML.replacen("mass = 11.0", "mass = -11.0", 1)).unwrap();
+    let out = bin().arg("check").arg(&bad).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad.toml") && err.contains("station 1") && err.contains("`mass`"), "{err}");
+}
