@@ -14,7 +14,8 @@ fn tmp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn campbell_writes_csv_and_svg_for_the_embedded_blade() {
-    let (csv, svg) = (tmp("c.csv"), tmp("c.svg"));
+    // output directories that do not exist yet are created
+    let (csv, svg) = (tmp("new/dir/c.csv"), tmp("new/other/c.svg"));
     let out = bin().args(["campbell", "--rpm", "0:500:6", "--modes", "6", "--compare", "--csv"]).arg(&csv).arg("--plot").arg(&svg).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&csv).unwrap();

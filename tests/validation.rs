@@ -104,7 +104,7 @@ fn station_rules() {
         ("m_etaeta = 0.001", "m_etaeta = 0.001\ncg = [0.5, 0.0]", &["station 2", "`cg`", "radius of gyration"]),
         ("m_etaeta = 0.001", "m_etaeta = 0.001\nsc = [1.5, 0.0]", &["station 2", "`sc`", "20 %"]),
         ("m_etaeta = 0.001", "m_etaeta = 0.001\ntension_torsion = -1.0", &["station 2", "`tension_torsion`", "non-negative"]),
-        ("m_etaeta = 0.001", "m_etaeta = 0.001\ntwist_deg = 400.0", &["station 2", "`twist`", "180"]),
+        ("m_etaeta = 0.001", "m_etaeta = 0.001\ntwist_deg = 400.0", &["station 2", "`twist_deg`", "180"]),
         ("x = 2.0", "x = 0.0", &["station 2", "increasing order"]),
         ("x = 2.0", "x = 2.0\ny = 0.0\nz = \"low\"", &["bad.toml:28:", "expected f64"]),
     ];
@@ -137,8 +137,8 @@ fn rotor_discretisation_damping_and_axis_rules() {
     let cases: &[(&str, &str, &[&str])] = &[
         ("hub_radius = 0.5", "hub_radius = -0.5", &["rotor.hub_radius", "non-negative"]),
         ("nominal_speed = 40.0", "nominal_speed = -40.0", &["rotor.nominal_speed"]),
-        ("precone_deg = 2.0", "precone_deg = 60.0", &["rotor.precone", "45"]),
-        ("pitch_deg = 5.0", "pitch_deg = 95.0", &["rotor.pitch", "90"]),
+        ("precone_deg = 2.0", "precone_deg = 60.0", &["rotor.precone_deg", "45"]),
+        ("pitch_deg = 5.0", "pitch_deg = 95.0", &["rotor.pitch_deg", "90"]),
         ("elements = 10", "elements = 0", &["discretisation.elements"]),
         ("elements = 10", "elements = 100000000", &["discretisation.elements", "2000"]),
         ("elements = 10", "boundaries = [0.0, 0.6, 0.5, 1.0]", &["discretisation.boundaries", "increasing"]),
@@ -147,7 +147,9 @@ fn rotor_discretisation_damping_and_axis_rules() {
         ("[discretisation]", "[damping]\nmodel = \"modal\"\nratio = 1.5\n\n[discretisation]", &["damping.ratio"]),
         ("[discretisation]", "[damping]\nmodel = \"stiffness_proportional\"\nbeta = -1.0\n\n[discretisation]", &["damping.beta"]),
         ("[discretisation]", "[damping]\nmodel = \"rayleigh\"\n\n[discretisation]", &["rayleigh"]),
-        ("[discretisation]", "[axis]\nchord_reference = [1.0, 0.0, 0.0]\n\n[discretisation]", &["chord_reference", "parallel"]),
+        ("[discretisation]", "[damping]\nmodel = \"none\"\nbeta = 1.0\n\n[discretisation]", &["[damping]", "takes no"]),
+        ("[discretisation]", "[damping]\nmodel = \"modal\"\nbeta = 1.0\n\n[discretisation]", &["[damping]", "needs `ratio`"]),
+        ("[discretisation]", "[axis]\nchord_reference = [1.0, 0.0, 0.0]\n\n[discretisation]", &["axis.chord_reference", "parallel"]),
         ("root = \"cantilevered\"", "root = \"teetering\"", &["teetering"]),
         ("pitch_deg = 5.0", "pitch = 5.0", &["unknown field `pitch`"]),
         ("nominal_speed = 40.0", "", &["missing field `nominal_speed`"]),
@@ -211,7 +213,7 @@ fn bmodes_deck_rules() {
         (bmi[..bmi.find("Property scaling").unwrap()].to_string(), dat.clone(), vec!["truncated"]),
         (bmi.replace("0.0       hub_rad", "40.0       hub_rad"), dat.clone(), vec!["flexible length"]),
         (bmi.clone(), dat.replace("1.0      0.0     0.0       100.0", "0.8      0.0     0.0       100.0"), vec!["deck_sec.dat", "sec_loc"]),
-        (bmi.clone(), dat.replace("1.0      0.0     0.0       100.0", "1.0      0.0     0.0       -100.0"), vec!["deck_sec.dat:", "station 2", "`mass`"]),
+        (bmi.clone(), dat.replace("1.0      0.0     0.0       100.0", "1.0      0.0     0.0       -100.0"), vec!["deck_sec.dat:", "station 2", "`mass_den`"]),
         (bmi.clone(), dat.replace("2         n_secs", "1         n_secs"), vec!["n_secs = 1"]),
         (bmi.clone(), dat.replace("2         n_secs", "3         n_secs"), vec!["truncated"]),
         (bmi.clone(), dat.replace("1.0e9       1.0e5", "1.0e9       nan"), vec![]),
@@ -232,7 +234,7 @@ fn bmodes_edge_stiffness_too_small_for_the_tension_centre_offset_is_rejected() {
     let (bmi, dat) = deck();
     let bad = dat.replace("1.0e10      0.0       0.0      0.0\n1.0", "1.0e10      0.0       0.0      0.5\n1.0");
     let e = bm_err(&bmi, &bad);
-    assert!(e.to_string().contains("`ei_lag`"), "{e}");
+    assert!(e.to_string().contains("edge_stff"), "{e}");
 }
 
 #[test]

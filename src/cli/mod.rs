@@ -142,6 +142,14 @@ pub fn campbell_csv(sets: &[(Projection, &Campbell)]) -> String {
     out
 }
 
+/// Creates the parent directory of an output file.
+fn ensure_parent(path: &std::path::Path) -> Result<(), String> {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display())),
+        _ => Ok(()),
+    }
+}
+
 fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>, compare: bool) -> Result<(), String> {
     let blade = load(m)?;
     let nominal = blade.rotor.nominal_speed;
@@ -166,11 +174,15 @@ fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_pa
     let table: Vec<(Projection, &Campbell)> = results.iter().map(|(p, c)| (*p, c)).collect();
     let text = campbell_csv(&table);
     match csv {
-        Some(path) => std::fs::write(path, &text).map_err(|e| format!("cannot write {}: {e}", path.display()))?,
+        Some(path) => {
+            ensure_parent(path)?;
+            std::fs::write(path, &text).map_err(|e| format!("cannot write {}: {e}", path.display()))?
+        }
         None if plot_path.is_none() => print!("{text}"),
         None => {}
     }
     if let Some(path) = plot_path {
+        ensure_parent(path)?;
         let names: Vec<String> = results.iter().map(|(p, _)| p.to_string()).collect();
         let sets: Vec<plot::Curves> = results.iter().zip(&names).enumerate().map(|(i, ((_, c), n))| plot::Curves { campbell: c, name: n, dashed: i > 0 }).collect();
         plot::campbell_svg(path, &format!("Campbell diagram: {}", blade.name), &sets, nominal)?;

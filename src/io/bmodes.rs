@@ -10,8 +10,8 @@
 //! twist positive nose up):
 //!   twist = −str_tw, pitch = −bl_thp, cg ξ = −cg_offst, sc ξ = −sc_offst, tc ξ = −tc_offst,
 //!   tip-mass ξ = −cm_loc; principal inertias rotated by (str_tw − tw_iner) onto the
-//!   structural axes; edge stiffness about the reference axis, EI_lag = edge_stff − EA (tc − sc)²
-//!   (BModes omits the EA·e² term, we carry it).
+//!   structural axes; EI_lag = edge_stff − EA (tc − sc)², because our element adds EA·e² for
+//!   a tension centre at e from the elastic line and BModes does not.
 
 use super::BladeFileError;
 use crate::model::blade::{Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
@@ -256,7 +256,10 @@ pub fn parse_deck(
         damping: Damping::None,
         chord_reference: Vector3::y(),
     };
-    let viol = blade.validate();
+    let mut viol = blade.validate();
+    for x in &mut viol {
+        x.field = bmodes_key(&x.field);
+    }
     if !viol.is_empty() {
         // station problems belong to the section file, the rest to the main file
         let problems = viol
@@ -273,4 +276,31 @@ pub fn parse_deck(
 
 fn first_line_title(text: &str) -> String {
     text.lines().nth(1).map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).unwrap_or_else(|| "BModes blade".into())
+}
+
+/// The BModes name of a model field, for error messages.
+fn bmodes_key(field: &str) -> String {
+    let k = match field {
+        "mass" => "mass_den",
+        "m_xixi" => "edge_iner",
+        "m_etaeta" => "flp_iner",
+        "m_xixi + m_etaeta" => "flp_iner + edge_iner",
+        "ea" => "axial_stff",
+        "ei_flap" => "flp_stff",
+        "ei_lag" => "edge_stff (less EA·(tc_offst − sc_offst)²)",
+        "gj" => "tor_stff",
+        "cg" => "cg_offst",
+        "sc" => "sc_offst",
+        "tc" => "tc_offst",
+        "twist" => "str_tw",
+        "point" => "sec_loc",
+        "rotor.hub_radius" => "hub_rad",
+        "rotor.nominal_speed" => "rot_rpm",
+        "rotor.precone" => "precone",
+        "rotor.pitch" => "bl_thp",
+        "discretisation.boundaries" => "el_loc",
+        o if o.starts_with("point_mass[0].") => return format!("tip mass ({})", &o["point_mass[0].".len()..]),
+        o => o,
+    };
+    k.to_string()
 }

@@ -54,11 +54,27 @@ struct DiscToml {
 }
 
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields, tag = "model", rename_all = "snake_case")]
-enum DampingToml {
-    None,
-    StiffnessProportional { beta: f64 },
-    Modal { ratio: f64 },
+#[serde(deny_unknown_fields)]
+struct DampingToml {
+    model: String,
+    #[serde(default)]
+    beta: Option<f64>,
+    #[serde(default)]
+    ratio: Option<f64>,
+}
+
+fn damping(d: Option<DampingToml>, file: &str) -> Result<Damping, BladeFileError> {
+    let Some(d) = d else { return Ok(Damping::None) };
+    let e = |m: String| BladeFileError::single(file, None, format!("[damping]: {m}"));
+    match (d.model.as_str(), d.beta, d.ratio) {
+        ("none", None, None) => Ok(Damping::None),
+        ("stiffness_proportional", Some(beta), None) => Ok(Damping::StiffnessProportional { beta }),
+        ("modal", None, Some(ratio)) => Ok(Damping::Modal { ratio }),
+        ("none", _, _) => Err(e("model = \"none\" takes no `beta` or `ratio`".into())),
+        ("stiffness_proportional", _, _) => Err(e("model = \"stiffness_proportional\" needs `beta` (s) and no `ratio`".into())),
+        ("modal", _, _) => Err(e("model = \"modal\" needs `ratio` and no `beta`".into())),
+        (o, _, _) => Err(e(format!("unknown damping model `{o}` (expected none, stiffness_proportional or modal)"))),
+    }
 }
 
 #[derive(Deserialize)]
@@ -186,17 +202,28 @@ pub fn parse(text: &str, file: &str) -> Result<Blade, BladeFileError> {
             RootToml::Hinged => RootCondition::Hinged,
         },
         discretisation,
-        damping: match f.damping {
-            None | Some(DampingToml::None) => Damping::None,
-            Some(DampingToml::StiffnessProportional { beta }) => Damping::StiffnessProportional { beta },
-            Some(DampingToml::Modal { ratio }) => Damping::Modal { ratio },
-        },
+        damping: damping(f.damping, file)?,
         chord_reference: f.axis.map(|a| Vector3::from(a.chord_reference)).unwrap_or_else(Vector3::y),
     };
-    let v = blade.validate();
+    let mut v = blade.validate();
+    for x in &mut v {
+        x.field = toml_key(&x.field);
+    }
     if !v.is_empty() {
         let lines: Vec<usize> = f.station.iter().map(|s| line_of(text, s.span().start)).collect();
         return Err(BladeFileError::from_violations(file, &v, |i| lines.get(i).copied()));
     }
     Ok(blade)
+}
+
+/// The TOML key of a model field, for error messages.
+fn toml_key(field: &str) -> String {
+    match field {
+        "twist" => "twist_deg".into(),
+        "rotor.precone" => "rotor.precone_deg".into(),
+        "rotor.pitch" => "rotor.pitch_deg".into(),
+        "chord_reference" => "axis.chord_reference".into(),
+        "point" => "x, y, z".into(),
+        o => o.into(),
+    }
 }

@@ -226,7 +226,7 @@ impl Blade {
                 }
             }
             if fin(s.m_xixi) && fin(s.m_etaeta) && s.m_xixi + s.m_etaeta <= 0.0 {
-                bad(si, "m_xixi", "the polar mass moment m_xixi + m_etaeta must be positive (torsion needs inertia)".into());
+                bad(si, "m_xixi + m_etaeta", "the polar mass moment m_xixi + m_etaeta must be positive (torsion needs inertia)".into());
             }
             if !fin(s.m_xieta) {
                 bad(si, "m_xieta", format!("must be finite, got {}", s.m_xieta));
@@ -270,14 +270,14 @@ impl Blade {
         for i in 1..self.stations.len() {
             let d = s[i] - s[i - 1];
             if !(d > 1e-9 * len.max(1e-300)) || !d.is_finite() {
-                bad(Some(i), "x", format!(
+                bad(Some(i), "point", format!(
                     "stations must be in increasing order along the axis: this point is {:.3e} m from the previous one", d));
             }
             if i >= 2 {
                 let t0 = self.stations[i - 1].point - self.stations[i - 2].point;
                 let t1 = self.stations[i].point - self.stations[i - 1].point;
                 if t0.norm() > 0.0 && t1.norm() > 0.0 && t0.dot(&t1) <= 0.0 {
-                    bad(Some(i), "x", "the reference axis folds back on itself (kink of 90° or more)".into());
+                    bad(Some(i), "point", "the reference axis folds back on itself (kink of 90° or more)".into());
                 }
             }
         }
