@@ -255,6 +255,7 @@ pub fn parse_deck(
         discretisation: Discretisation::Boundaries(el_loc),
         damping: Damping::None,
         chord_reference: Vector3::y(),
+        aero: crate::model::blade::AeroLayout::strips(super::toml_blade::DEFAULT_AERO_STATIONS, length, [0.0, 0.0]),
     };
     let mut viol = blade.validate();
     for x in &mut viol {

@@ -2,7 +2,7 @@
 //! ends in `_deg`. Unknown keys are errors, so a misspelt or wrongly-unitted key is caught.
 
 use super::BladeFileError;
-use crate::model::blade::{Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
+use crate::model::blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
@@ -20,6 +20,8 @@ struct File {
     damping: Option<DampingToml>,
     #[serde(default)]
     axis: Option<AxisToml>,
+    #[serde(default)]
+    aero: Option<AeroToml>,
     station: Vec<Spanned<StationToml>>,
     #[serde(default)]
     point_mass: Vec<Spanned<PointMassToml>>,
@@ -76,6 +78,23 @@ fn damping(d: Option<DampingToml>, file: &str) -> Result<Damping, BladeFileError
         (o, _, _) => Err(e(format!("unknown damping model `{o}` (expected none, stiffness_proportional or modal)"))),
     }
 }
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AeroToml {
+    /// Station arc lengths from the root (m).
+    #[serde(default)]
+    stations: Option<Vec<f64>>,
+    /// Or: this many stations at the centres of equal strips.
+    #[serde(default)]
+    count: Option<usize>,
+    /// Load application point (ξ, η) in the section axes (m), the same for every station.
+    #[serde(default)]
+    offset: [f64; 2],
+}
+
+/// Stations used when the file has no `[aero]` table.
+pub const DEFAULT_AERO_STATIONS: usize = 10;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -187,6 +206,25 @@ pub fn parse(text: &str, file: &str) -> Result<Blade, BladeFileError> {
             }
         })
         .collect();
+    let length = {
+        let mut acc = 0.0;
+        for w in f.station.windows(2) {
+            let (a, b) = (w[0].get_ref(), w[1].get_ref());
+            acc += ((b.x - a.x).powi(2) + (b.y - a.y).powi(2) + (b.z - a.z).powi(2)).sqrt();
+        }
+        acc
+    };
+    let aero = match f.aero {
+        None => AeroLayout::strips(DEFAULT_AERO_STATIONS, length, [0.0, 0.0]),
+        Some(a) => match (a.stations, a.count) {
+            (Some(s), None) => AeroLayout { stations: s.into_iter().map(|s| AeroStation { s, offset: a.offset }).collect() },
+            (None, Some(n)) if n <= crate::model::blade::MAX_AERO_STATIONS => AeroLayout::strips(n, length, a.offset),
+            (None, Some(n)) => {
+                return Err(BladeFileError::single(file, None, format!("[aero] count = {n}: at most {} stations", crate::model::blade::MAX_AERO_STATIONS)))
+            }
+            _ => return Err(BladeFileError::single(file, None, "[aero] needs exactly one of `stations` (arc lengths, m) or `count`")),
+        },
+    };
     let blade = Blade {
         name: f.name,
         stations,
@@ -204,6 +242,7 @@ pub fn parse(text: &str, file: &str) -> Result<Blade, BladeFileError> {
         discretisation,
         damping: damping(f.damping, file)?,
         chord_reference: f.axis.map(|a| Vector3::from(a.chord_reference)).unwrap_or_else(Vector3::y),
+        aero,
     };
     let mut v = blade.validate();
     for x in &mut v {

@@ -100,3 +100,88 @@ impl Band {
         }
     }
 }
+
+/// In-place LU factorisation of a band matrix without pivoting (L and U share the band).
+/// Safe for the iteration matrices of the time integrator, whose symmetric part is positive
+/// definite (mass-dominated); a pivot that is not clearly non-zero is reported.
+#[derive(Clone, Debug)]
+pub struct BandLu {
+    lu: Band,
+}
+
+/// A pivot of the band LU was (nearly) zero: the iteration matrix is singular.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("singular iteration matrix (pivot {index} is {value:e})")]
+pub struct SingularPivot {
+    pub index: usize,
+    pub value: f64,
+}
+
+impl BandLu {
+    /// Storage for an n × n factorisation with half bandwidth kd.
+    pub fn new(n: usize, kd: usize) -> BandLu {
+        BandLu { lu: Band::zeros(n, kd) }
+    }
+    /// Factorises `a` into this storage (no allocation).
+    pub fn factor(&mut self, a: &Band) -> Result<(), SingularPivot> {
+        debug_assert_eq!((a.n, a.kd), (self.lu.n, self.lu.kd));
+        self.lu.data.copy_from_slice(&a.data);
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let mut scale: f64 = 0.0;
+        for i in 0..n {
+            scale = scale.max(self.lu.data[i * w + kd].abs());
+        }
+        for k in 0..n {
+            let piv = self.lu.data[k * w + kd];
+            if !(piv.abs() > 1e-13 * scale) || !piv.is_finite() {
+                return Err(SingularPivot { index: k, value: piv });
+            }
+            let hi = (k + kd).min(n - 1);
+            for i in k + 1..=hi {
+                let ik = i * w + (k + kd - i);
+                let l = self.lu.data[ik] / piv;
+                self.lu.data[ik] = l;
+                if l != 0.0 {
+                    for j in k + 1..=hi {
+                        let kj = self.lu.data[k * w + (j + kd - k)];
+                        self.lu.data[i * w + (j + kd - i)] -= l * kj;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+    /// Solves A x = b in place.
+    pub fn solve(&self, x: &mut [f64]) {
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let d = &self.lu.data;
+        for i in 0..n {
+            let lo = i.saturating_sub(kd);
+            let mut acc = x[i];
+            for j in lo..i {
+                acc -= d[i * w + (j + kd - i)] * x[j];
+            }
+            x[i] = acc;
+        }
+        for i in (0..n).rev() {
+            let hi = (i + kd).min(n - 1);
+            let mut acc = x[i];
+            for j in i + 1..=hi {
+                acc -= d[i * w + (j + kd - i)] * x[j];
+            }
+            x[i] = acc / d[i * w + kd];
+        }
+    }
+}
+
+impl Band {
+    /// self = Σ aᵢ Bᵢ (all the same shape), without allocating.
+    pub fn set_combination(&mut self, terms: &[(f64, &Band)]) {
+        self.data.iter_mut().for_each(|x| *x = 0.0);
+        for (a, b) in terms {
+            self.axpy(*a, b);
+        }
+    }
+}

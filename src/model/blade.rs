@@ -133,6 +133,32 @@ pub enum Damping {
     Modal { ratio: f64 },
 }
 
+/// An aerodynamic station: where the host applies distributed loads and reads back motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AeroStation {
+    /// Arc length along the reference axis from the root (m).
+    pub s: f64,
+    /// Load application point (e.g. the quarter chord) in the section axes (ξ, η) (m).
+    pub offset: [f64; 2],
+}
+
+/// Where the aerodynamic loads act. Loads per length are interpolated linearly between
+/// stations and held constant from the first station to the root and from the last to the tip.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AeroLayout {
+    pub stations: Vec<AeroStation>,
+}
+
+/// Largest number of aero stations accepted.
+pub const MAX_AERO_STATIONS: usize = 500;
+
+impl AeroLayout {
+    /// `n` stations at the centres of equal strips of a blade of arc length `length`.
+    pub fn strips(n: usize, length: f64, offset: [f64; 2]) -> AeroLayout {
+        AeroLayout { stations: (0..n).map(|i| AeroStation { s: length * (i as f64 + 0.5) / n as f64, offset }).collect() }
+    }
+}
+
 /// A complete blade description.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Blade {
@@ -146,6 +172,8 @@ pub struct Blade {
     /// Direction of the untwisted chord (toward the leading edge) at the root, in the root
     /// frame; projected onto the plane normal to the root tangent. Default +y.
     pub chord_reference: Vector3<f64>,
+    /// Aerodynamic stations.
+    pub aero: AeroLayout,
 }
 
 /// Largest element count accepted (a guard against absurd input, not a solver limit).
@@ -346,6 +374,21 @@ impl Blade {
             let t = self.stations[1].point - self.stations[0].point;
             if t.norm() > 0.0 && c.normalize().dot(&t.normalize()).abs() > 0.99 {
                 bad(None, "chord_reference", "is (nearly) parallel to the root tangent: it cannot define the chord direction".into());
+            }
+        }
+        let na = self.aero.stations.len();
+        if na == 0 || na > MAX_AERO_STATIONS {
+            bad(None, "aero.stations", format!("needs between 1 and {MAX_AERO_STATIONS} stations, got {na}"));
+        }
+        for (k, st) in self.aero.stations.iter().enumerate() {
+            if !(st.s.is_finite() && st.s >= 0.0 && st.s <= len * (1.0 + 1e-12)) {
+                bad(None, "aero.stations", format!("station {} at s = {} m is not on the blade (0 … {len} m)", k + 1, st.s));
+            }
+            if k > 0 && !(st.s > self.aero.stations[k - 1].s) {
+                bad(None, "aero.stations", format!("must be strictly increasing: station {} at {} m follows {} m", k + 1, st.s, self.aero.stations[k - 1].s));
+            }
+            if !(st.offset[0].is_finite() && st.offset[1].is_finite()) || st.offset[0].hypot(st.offset[1]) > 0.2 * len {
+                bad(None, "aero.offset", format!("station {}: offset {:?} must be finite and within 20 % of the blade length", k + 1, st.offset));
             }
         }
         for (k, pm) in self.point_masses.iter().enumerate() {

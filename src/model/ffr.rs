@@ -227,6 +227,11 @@ impl FfrModel {
     }
 
     /// Element DOF → free index.
+    pub fn element_map(&self, e: usize) -> [Option<usize>; 12] {
+        self.map(e)
+    }
+
+    /// Element DOF → free index.
     fn map(&self, e: usize) -> [Option<usize>; 12] {
         let el = &self.mesh.elements[e];
         let mut m = [None; 12];
@@ -480,6 +485,56 @@ impl FfrModel {
         let f = motion.field();
         let inertial = self.total_mass * (motion.acc - motion.gravity) + f.a * (self.first_moment + sq) + 2.0 * tilde(&motion.omega) * sqd + sqdd;
         f_ext - inertial
+    }
+
+    /// Inertial resultant of the blade about the root origin, ∫ρ [a_P; ū × a_P] dV with
+    /// a₀ − g in place of a₀ (gravity as an inertial field), to first order in the section
+    /// rotations. The load the blade exerts on the hub is the external resultant minus this.
+    pub fn inertial_resultant(&self, motion: &HubMotion, q: &[f64], qd: &[f64], qdd: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+        let f = motion.field();
+        let w2 = 2.0 * tilde(&motion.omega);
+        let a0 = motion.acc - motion.gravity;
+        let mut force = Vector3::zeros();
+        let mut moment = Vector3::zeros();
+        // Σᵢⱼ Jᵢⱼ eᵢ × (L eⱼ) = ∫ρ u × (L u) dA
+        let cross_moment = |j: &Matrix3<f64>, l: &Matrix3<f64>| {
+            let mut m = Vector3::zeros();
+            for i in 0..3 {
+                for k in 0..3 {
+                    if j[(i, k)] != 0.0 {
+                        m += j[(i, k)] * Vector3::ith(i, 1.0).cross(&(l * Vector3::ith(k, 1.0)));
+                    }
+                }
+            }
+            m
+        };
+        for smp in &self.samples {
+            let map = self.map(smp.element);
+            let (mut x, mut xd, mut xdd) = (nalgebra::Vector6::zeros(), nalgebra::Vector6::zeros(), nalgebra::Vector6::zeros());
+            for a in 0..12 {
+                if let Some(i) = map[a] {
+                    let col = smp.shape.column(a);
+                    x += col * q[i];
+                    xd += col * qd[i];
+                    xdd += col * qdd[i];
+                }
+            }
+            let (d, th) = (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]));
+            let (dd, thd) = (Vector3::new(xd[0], xd[1], xd[2]), Vector3::new(xd[3], xd[4], xd[5]));
+            let (ddd, thdd) = (Vector3::new(xdd[0], xdd[1], xdd[2]), Vector3::new(xdd[3], xdd[4], xdd[5]));
+            let mp = &smp.mp;
+            let w = smp.weight;
+            let p = mp.r + d;
+            let c1 = mp.c + th.cross(&mp.c);
+            let j1 = mp.j + tilde(&th) * mp.j - mp.j * tilde(&th);
+            // acceleration of the axis point
+            let ap = a0 + f.a * p + w2 * dd + ddd;
+            let fs = mp.m * (ap + f.a * c1 + w2 * thd.cross(&mp.c) + thdd.cross(&mp.c));
+            let ms = p.cross(&fs) + (mp.m * c1).cross(&ap) + cross_moment(&j1, &f.a) + cross_moment(&mp.j, &(w2 * tilde(&thd))) + cross_moment(&mp.j, &tilde(&thdd));
+            force += w * fs;
+            moment += w * ms;
+        }
+        (force, moment)
     }
 
     /// Nodal displacement (3) and rotation (3) of node k in the root frame from q.

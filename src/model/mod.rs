@@ -4,16 +4,19 @@
 //! frames) → [`ffr::FfrModel`] (invariants of the floating-frame equations) →
 //! [`modal`] / [`campbell`] (linearised analysis around a steady hub motion).
 
+pub mod aero;
 pub mod band;
 pub mod blade;
 pub mod campbell;
 pub mod element;
 pub mod ffr;
 pub mod mesh;
+pub mod dense;
+pub mod dynamics;
 pub mod modal;
 pub mod section;
 pub mod statics;
 
-pub use blade::{Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
+pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
 pub use ffr::{steady_rotation, FfrModel, HubMotion, ModelOptions};
 pub use section::Projection;

@@ -57,6 +57,7 @@ pub fn uniform_blade(u: &Uniform) -> Blade {
         discretisation: Discretisation::Uniform(u.elements),
         damping: Damping::None,
         chord_reference: Vector3::y(),
+        aero: ffr_blade::model::AeroLayout::strips(10, u.length, [0.0, 0.0]),
     }
 }
 
