@@ -657,6 +657,21 @@ impl Simulator {
         Ok(())
     }
 
+    /// Sets position and velocity and the acceleration consistent with them under the held
+    /// inputs, a = M⁻¹ (f − K x − C v).
+    pub fn set_state_consistent(&mut self, time: f64, x: &[f64], v: &[f64]) -> Result<(), DynamicsError> {
+        let zero = vec![0.0; x.len()];
+        self.set_state(time, x, v, &zero)?;
+        let inputs = self.inputs.clone();
+        self.assemble(&inputs);
+        match &mut self.backend {
+            Backend::Nodal(c) => c.consistent_acceleration(),
+            Backend::Modal { core, .. } => core.consistent_acceleration(),
+        }
+        self.sync();
+        Ok(())
+    }
+
     /// The inputs of the last step (or of the initialisation).
     pub fn inputs(&self) -> &Inputs {
         &self.inputs
