@@ -69,15 +69,13 @@ impl Band {
     }
     /// y = self · x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        for i in 0..self.n {
+        let w = 2 * self.kd + 1;
+        let n = self.n;
+        for (i, yi) in y.iter_mut().enumerate().take(n) {
             let lo = i.saturating_sub(self.kd);
-            let hi = (i + self.kd).min(self.n - 1);
-            let row = &self.data[i * (2 * self.kd + 1)..];
-            let mut acc = 0.0;
-            for j in lo..=hi {
-                acc += row[j + self.kd - i] * x[j];
-            }
-            y[i] = acc;
+            let hi = (i + self.kd).min(n - 1);
+            let row = &self.data[i * w + (lo + self.kd - i)..i * w + (hi + self.kd - i) + 1];
+            *yi = row.iter().zip(&x[lo..=hi]).map(|(a, b)| a * b).sum();
         }
     }
     pub fn to_dense(&self) -> Mat<f64> {
@@ -159,19 +157,15 @@ impl BandLu {
         let d = &self.lu.data;
         for i in 0..n {
             let lo = i.saturating_sub(kd);
-            let mut acc = x[i];
-            for j in lo..i {
-                acc -= d[i * w + (j + kd - i)] * x[j];
-            }
-            x[i] = acc;
+            let row = &d[i * w + (lo + kd - i)..i * w + kd];
+            let acc: f64 = row.iter().zip(&x[lo..i]).map(|(a, b)| a * b).sum();
+            x[i] -= acc;
         }
         for i in (0..n).rev() {
             let hi = (i + kd).min(n - 1);
-            let mut acc = x[i];
-            for j in i + 1..=hi {
-                acc -= d[i * w + (j + kd - i)] * x[j];
-            }
-            x[i] = acc / d[i * w + kd];
+            let row = &d[i * w + kd + 1..i * w + kd + 1 + (hi - i)];
+            let acc: f64 = row.iter().zip(&x[i + 1..=hi]).map(|(a, b)| a * b).sum();
+            x[i] = (x[i] - acc) / d[i * w + kd];
         }
     }
 }
