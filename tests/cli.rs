@@ -78,3 +78,22 @@ fn bad_arguments_and_files_fail_with_a_message() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("bad.toml") && err.contains("station 1") && err.contains("`mass`"), "{err}");
 }
+
+#[test]
+fn simulate_writes_time_histories() {
+    let (csv, svg) = (tmp("sim/g.csv"), tmp("sim/g.svg"));
+    let out = bin().args(["simulate", "--scenario", "gust", "--duration", "0.4", "--csv"]).arg(&csv).arg("--plot").arg(&svg).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    for col in ["time", "root_force_x", "root_moment_y", "tip_disp_z", "tip_rot_x"] {
+        assert!(header.split(',').any(|c| c == col), "{col} missing");
+    }
+    assert_eq!(text.lines().count(), 1 + 401);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("tip deflection"));
+    for args in [vec!["simulate", "--duration", "-1"], vec!["simulate", "--rho-inf", "2"], vec!["simulate", "--modes", "0"], vec!["simulate", "--scenario", "hover"]] {
+        let out = bin().args(&args).output().unwrap();
+        assert!(!out.status.success(), "{args:?}");
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    }
+}

@@ -1,6 +1,7 @@
 //! The `ffr-blade` command line: Campbell diagrams, mode tables.
 
 mod plot;
+pub mod simulate;
 
 use crate::io::blade_or_default;
 use crate::model::campbell::{campbell, label_modes, Campbell};
@@ -59,6 +60,37 @@ enum Command {
         /// Rotor speed in rpm (default: the blade's nominal speed).
         #[arg(long)]
         rpm: Option<f64>,
+    },
+    /// Time-domain scenario under prescribed hub motion and aero loads.
+    Simulate {
+        /// Blade file (TOML or .bmi). Default: the embedded blade.
+        blade: Option<PathBuf>,
+        #[arg(long, value_enum, default_value = "gust")]
+        scenario: simulate::Scenario,
+        /// Simulated time (s).
+        #[arg(long, default_value_t = 1.0)]
+        duration: f64,
+        /// Output (communication) step (s).
+        #[arg(long, default_value_t = 1e-3)]
+        dt: f64,
+        /// Largest internal step (s).
+        #[arg(long, default_value_t = 1e-3)]
+        h_max: f64,
+        /// Generalised-α spectral radius at infinite frequency.
+        #[arg(long, default_value_t = 0.8)]
+        rho_inf: f64,
+        /// Modal form with this many modes (default: nodal).
+        #[arg(long)]
+        modes: Option<usize>,
+        #[arg(long, default_value = "complemented", value_parser = parse_projection)]
+        inertial_loads: Projection,
+        /// Lift per length at the tip for the steady and gust scenarios (N/m).
+        #[arg(long, default_value_t = 2500.0)]
+        lift: f64,
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Check a blade file and print a summary.
     Check {
@@ -224,6 +256,43 @@ fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
     Ok(())
 }
 
+fn run_simulate(path: Option<&PathBuf>, s: &simulate::Settings, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>) -> Result<(), String> {
+    let blade = blade_or_default(path.map(|p| p.as_path())).map_err(|e| e.to_string())?;
+    let steps = (s.duration / s.dt).round() as u64;
+    let bar = if steps > 20_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(indicatif::ProgressStyle::with_template("{bar:40} {percent}% {elapsed}/{duration}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        Some(b)
+    } else {
+        None
+    };
+    let t0 = std::time::Instant::now();
+    let rows = simulate::run(&blade, s, |f| {
+        if let Some(b) = &bar {
+            b.set_position((f * 1000.0) as u64);
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    eprintln!("{}: {:.3} s simulated in {:.3} s ({:.0}× real time)", blade.name, s.duration, wall, s.duration / wall.max(1e-12));
+    let text = simulate::csv(&rows);
+    match csv {
+        Some(p) => {
+            ensure_parent(p)?;
+            std::fs::write(p, &text).map_err(|e| format!("cannot write {}: {e}", p.display()))?
+        }
+        None if plot_path.is_none() => print!("{text}"),
+        None => {}
+    }
+    if let Some(p) = plot_path {
+        ensure_parent(p)?;
+        plot::time_svg(p, &format!("{}: {} scenario", blade.name, s.scenario.name()), &rows)?;
+    }
+    Ok(())
+}
+
 /// Entry point of the binary.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
@@ -231,6 +300,10 @@ pub fn run() -> ExitCode {
         Command::Campbell { model, rpm, csv, plot, compare } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare),
         Command::Modes { model, rpm } => run_modes(model, *rpm),
         Command::Check { blade } => run_check(blade.as_ref()),
+        Command::Simulate { blade, scenario, duration, dt, h_max, rho_inf, modes, inertial_loads, lift, csv, plot } => {
+            let settings = simulate::Settings { scenario: *scenario, duration: *duration, dt: *dt, h_max: *h_max, rho_inf: *rho_inf, modes: *modes, projection: *inertial_loads, lift_tip: *lift };
+            run_simulate(blade.as_ref(), &settings, csv.as_ref(), plot.as_ref())
+        }
     };
     match r {
         Ok(()) => ExitCode::SUCCESS,

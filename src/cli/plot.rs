@@ -119,3 +119,67 @@ pub fn campbell_svg(path: &Path, title: &str, sets: &[Curves], nominal: f64) -> 
     root.present().map_err(|x| e(x.to_string()))?;
     Ok(())
 }
+
+/// Two panels against time: tip deflections (flap, lag in mm; twist in mrad) and root loads
+/// (shear and moments in kN and kN·m; the radial force in kN on its own curve).
+pub fn time_svg(path: &Path, title: &str, rows: &[super::simulate::Row]) -> Result<(), String> {
+    let e = |x: String| format!("cannot draw the plot: {x}");
+    let root = SVGBackend::new(path, (1000, 800)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|x| e(x.to_string()))?;
+    let panels = root.split_evenly((2, 1));
+    let t1 = rows.last().map(|r| r.time).unwrap_or(1.0).max(1e-9);
+    type Sel = fn(&super::simulate::Row) -> f64;
+    let groups: [(&str, Vec<(&str, Sel, RGBColor)>); 2] = [
+        ("tip deflection (mm, mrad)", vec![
+            ("flap z (mm)", |r| 1e3 * r.out.tip_disp.z, RGBColor(31, 119, 180)),
+            ("lag y (mm)", |r| 1e3 * r.out.tip_disp.y, RGBColor(44, 160, 44)),
+            ("twist (mrad)", |r| 1e3 * r.out.tip_rot.x, RGBColor(214, 39, 40)),
+        ]),
+        ("root loads (kN, kN·m)", vec![
+            ("radial force x / 10 (kN)", |r| 1e-4 * r.out.root_force.x, RGBColor(120, 120, 120)),
+            ("flap shear z (kN)", |r| 1e-3 * r.out.root_force.z, RGBColor(31, 119, 180)),
+            ("flap moment y (kN·m)", |r| 1e-3 * r.out.root_moment.y, RGBColor(23, 190, 207)),
+            ("lag moment z (kN·m)", |r| 1e-3 * r.out.root_moment.z, RGBColor(44, 160, 44)),
+            ("torque x (kN·m)", |r| 1e-3 * r.out.root_moment.x, RGBColor(214, 39, 40)),
+        ]),
+    ];
+    for (area, (ylabel, series)) in panels.iter().zip(groups.iter()) {
+        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+        for (_, f, _) in series {
+            for r in rows {
+                let v = f(r);
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+        if !(lo.is_finite() && hi.is_finite()) || hi - lo < 1e-12 {
+            lo -= 1.0;
+            hi += 1.0;
+        }
+        let pad = 0.08 * (hi - lo);
+        let mut chart = ChartBuilder::on(area)
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
+            .map_err(|x| e(x.to_string()))?;
+        chart.configure_mesh().x_desc("time (s)").y_desc(*ylabel).light_line_style(RGBColor(235, 235, 235)).draw().map_err(|x| e(x.to_string()))?;
+        for (name, f, c) in series {
+            let c = *c;
+            chart
+                .draw_series(LineSeries::new(rows.iter().map(|r| (r.time, f(r))), c.stroke_width(2)))
+                .map_err(|x| e(x.to_string()))?
+                .label(*name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|x| e(x.to_string()))?;
+    }
+    Ok(())
+}
