@@ -7,5 +7,7 @@
 //! - [`cli`]: the `ffr-blade` command line.
 
 pub mod cli;
+pub mod fmi;
 pub mod io;
 pub mod model;
+pub mod package;

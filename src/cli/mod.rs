@@ -92,6 +92,20 @@ enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Build an FMI 2.0 co-simulation FMU for a blade.
+    Package {
+        /// Blade file (TOML or .bmi). Default: the embedded blade.
+        blade: Option<PathBuf>,
+        /// Number of aero stations (centres of equal strips); default: the blade file's layout.
+        #[arg(long)]
+        stations: Option<usize>,
+        /// Output file.
+        #[arg(long, default_value = "target/fmu/ffr_blade.fmu")]
+        out: PathBuf,
+        /// The FMU binary (default: libffr_blade.so next to this executable).
+        #[arg(long)]
+        binary: Option<PathBuf>,
+    },
     /// Check a blade file and print a summary.
     Check {
         /// Blade file (TOML or .bmi). Default: the embedded blade.
@@ -300,6 +314,22 @@ pub fn run() -> ExitCode {
         Command::Campbell { model, rpm, csv, plot, compare } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare),
         Command::Modes { model, rpm } => run_modes(model, *rpm),
         Command::Check { blade } => run_check(blade.as_ref()),
+        Command::Package { blade, stations, out, binary } => {
+            let bin = match binary.clone().or_else(crate::package::default_binary) {
+                Some(b) => b,
+                None => {
+                    eprintln!("error: cannot find libffr_blade.so next to this executable: build it with `cargo build --release` or pass --binary");
+                    return ExitCode::FAILURE;
+                }
+            };
+            if stations.is_some_and(|n| n == 0 || n > crate::model::blade::MAX_AERO_STATIONS) {
+                eprintln!("error: --stations must be between 1 and {}", crate::model::blade::MAX_AERO_STATIONS);
+                return ExitCode::FAILURE;
+            }
+            crate::package::package(&crate::package::PackageSpec { blade: blade.as_deref(), stations: *stations, binary: &bin, out }).map(|guid| {
+                println!("{} (GUID {guid})", out.display());
+            })
+        }
         Command::Simulate { blade, scenario, duration, dt, h_max, rho_inf, modes, inertial_loads, lift, csv, plot } => {
             let settings = simulate::Settings { scenario: *scenario, duration: *duration, dt: *dt, h_max: *h_max, rho_inf: *rho_inf, modes: *modes, projection: *inertial_loads, lift_tip: *lift };
             run_simulate(blade.as_ref(), &settings, csv.as_ref(), plot.as_ref())

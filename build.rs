@@ -1,0 +1,82 @@
+//! Generates the FMU's value-reference tables (OUT_DIR/variables.rs) from the one definition
+//! in modelDescription/variables.toml.
+
+use std::fmt::Write as _;
+
+fn s(v: &toml::Value, k: &str) -> Option<String> {
+    v.get(k).map(|x| match x {
+        toml::Value::String(s) => s.clone(),
+        o => o.to_string(),
+    })
+}
+
+fn opt(x: Option<String>) -> String {
+    match x {
+        Some(v) => format!("Some({v:?})"),
+        None => "None".into(),
+    }
+}
+
+fn var_def(v: &toml::Value, station: bool) -> String {
+    let int = |k: &str| v.get(k).and_then(|x| x.as_integer()).unwrap_or_else(|| panic!("variables.toml: `{k}` missing in {v:?}"));
+    format!(
+        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, feedthrough: {} }},\n",
+        s(v, "id").expect("id"),
+        s(v, "name").expect("name"),
+        int("size"),
+        if station { int("offset") } else { int("vr") },
+        s(v, "type").expect("type"),
+        s(v, "causality").expect("causality"),
+        s(v, "variability").expect("variability"),
+        opt(s(v, "unit")),
+        opt(s(v, "start")),
+        s(v, "description").unwrap_or_default(),
+        opt(s(v, "declared_type")),
+        opt(s(v, "feedthrough")),
+    )
+}
+
+fn main() {
+    let path = "modelDescription/variables.toml";
+    println!("cargo:rerun-if-changed={path}");
+    let text = std::fs::read_to_string(path).expect("read modelDescription/variables.toml");
+    let doc: toml::Value = toml::from_str(&text).expect("parse modelDescription/variables.toml");
+    let mut out = String::new();
+    for k in ["model_identifier", "model_name", "description"] {
+        writeln!(out, "pub const {}: &str = {:?};", k.to_uppercase(), s(&doc, k).expect(k)).unwrap();
+    }
+    for k in ["station_base", "station_stride"] {
+        writeln!(out, "pub const {}: u32 = {};", k.to_uppercase(), doc[k].as_integer().expect(k)).unwrap();
+    }
+    let empty = vec![];
+    let list = |k: &str| doc.get(k).and_then(|x| x.as_array()).unwrap_or(&empty).clone();
+    out.push_str("pub const VARIABLES: &[VarDef] = &[\n");
+    for v in &list("variable") {
+        out.push_str(&var_def(v, false));
+    }
+    out.push_str("];\npub const STATION_VARIABLES: &[VarDef] = &[\n");
+    for v in &list("station_variable") {
+        out.push_str(&var_def(v, true));
+    }
+    out.push_str("];\n");
+    for v in &list("variable") {
+        writeln!(out, "pub const VR_{}: u32 = {};", s(v, "id").unwrap(), v["vr"].as_integer().unwrap()).unwrap();
+    }
+    for v in &list("station_variable") {
+        writeln!(out, "pub const OFF_{}: u32 = {};", s(v, "id").unwrap(), v["offset"].as_integer().unwrap()).unwrap();
+    }
+    out.push_str("pub const UNITS: &[(&str, &[(&str, i64)])] = &[\n");
+    for u in &list("unit") {
+        let t = u.as_table().unwrap();
+        let exps: Vec<String> = t.iter().filter(|(k, _)| *k != "name").map(|(k, v)| format!("({k:?}, {})", v.as_integer().unwrap())).collect();
+        writeln!(out, "({:?}, &[{}]),", s(u, "name").unwrap(), exps.join(", ")).unwrap();
+    }
+    out.push_str("];\npub const ENUMERATIONS: &[(&str, &[&str])] = &[\n");
+    for e in &list("enumeration") {
+        let items: Vec<String> = e["items"].as_array().unwrap().iter().map(|x| format!("{:?}", x.as_str().unwrap())).collect();
+        writeln!(out, "({:?}, &[{}]),", s(e, "name").unwrap(), items.join(", ")).unwrap();
+    }
+    out.push_str("];\n");
+    let dest = std::path::Path::new(&std::env::var("OUT_DIR").unwrap()).join("variables.rs");
+    std::fs::write(dest, out).unwrap();
+}

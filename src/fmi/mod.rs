@@ -1,0 +1,10 @@
+//! The FMI 2.0 co-simulation boundary: variables (generated from modelDescription/),
+//! modelDescription.xml, the blade/GUID configuration, the instance state machine, the state
+//! byte format and the C API.
+
+pub mod config;
+pub mod ffi;
+pub mod instance;
+pub mod state;
+pub mod variables;
+pub mod xml;

@@ -1,0 +1,115 @@
+//! Builds a `.fmu`: modelDescription.xml, binaries/linux64/ffr_blade.so, resources/ (fmu.toml
+//! and the blade files) and documentation/index.html, zipped.
+
+use crate::fmi::config::{self, CONFIG_FILE};
+use crate::fmi::variables::MODEL_IDENTIFIER;
+use crate::fmi::xml;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What to package.
+pub struct PackageSpec<'a> {
+    /// Blade file (TOML or .bmi); None: the embedded default blade.
+    pub blade: Option<&'a Path>,
+    /// Aero station count (None: the blade file's own layout).
+    pub stations: Option<usize>,
+    /// The FMU binary (the cdylib).
+    pub binary: &'a Path,
+    pub out: &'a Path,
+}
+
+/// The cdylib next to the running executable (cargo's target directory layout).
+pub fn default_binary() -> Option<PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let dir = exe.parent()?;
+    let name = format!("lib{MODEL_IDENTIFIER}.so");
+    [dir.join(&name), dir.join("deps").join(&name), dir.join("..").join(&name)].into_iter().find(|p| p.exists())
+}
+
+/// Writes the FMU; returns its GUID.
+pub fn package(spec: &PackageSpec) -> Result<String, String> {
+    // files that go to resources/ (name, bytes)
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let (cfg, fmu) = match spec.blade {
+        None => {
+            let cfg = config::config_text(None, None, spec.stations);
+            (cfg, None)
+        }
+        Some(p) => {
+            let name = p.file_name().and_then(|n| n.to_str()).ok_or_else(|| format!("{}: not a file name", p.display()))?.to_string();
+            let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+            files.push((name.clone(), bytes));
+            let mut section = None;
+            if name.to_ascii_lowercase().ends_with(".bmi") {
+                // the section file is named inside the deck; load the deck to find and check it
+                let blade = crate::io::load_blade(p).map_err(|e| e.to_string())?;
+                drop(blade);
+                let text = String::from_utf8_lossy(&files[0].1).to_string();
+                let sec = text
+                    .lines()
+                    .find_map(|l| {
+                        let t = l.trim_start();
+                        let q = t.chars().next()?;
+                        if q == '\'' || q == '"' {
+                            t[1..].split(q).next().map(|s| s.to_string())
+                        } else {
+                            None
+                        }
+                    })
+                    .ok_or_else(|| format!("{}: no section file named", p.display()))?;
+                let sp = p.parent().unwrap_or(Path::new(".")).join(&sec);
+                let sb = std::fs::read(&sp).map_err(|e| format!("cannot read {}: {e}", sp.display()))?;
+                let sec_name = Path::new(&sec).file_name().and_then(|n| n.to_str()).unwrap_or("sections.dat").to_string();
+                files.push((sec_name.clone(), sb));
+                section = Some(sec_name);
+            }
+            let cfg = config::config_text(Some(&name), section.as_deref(), spec.stations);
+            (cfg, Some(()))
+        }
+    };
+    // load through exactly the path the binary will take
+    let tmp = std::env::temp_dir().join(format!("ffr-blade-package-{}-{}", std::process::id(), std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0)));
+    std::fs::create_dir_all(&tmp).map_err(|e| e.to_string())?;
+    let result = (|| {
+        std::fs::write(tmp.join(CONFIG_FILE), &cfg).map_err(|e| e.to_string())?;
+        for (n, b) in &files {
+            std::fs::write(tmp.join(n), b).map_err(|e| e.to_string())?;
+        }
+        let loaded = if fmu.is_none() && spec.stations.is_none() { config::embedded(None)? } else { config::load(Some(&tmp))? };
+        Ok::<_, String>(loaded)
+    })();
+    let _ = std::fs::remove_dir_all(&tmp);
+    let loaded = result?;
+    let blade = &loaded.blade;
+    let ns = blade.aero.stations.len();
+    let s: Vec<f64> = blade.aero.stations.iter().map(|x| x.s).collect();
+    let desc = format!("{} ({} aero stations); {}", blade.name, ns, crate::fmi::variables::DESCRIPTION);
+    let md = xml::model_description(&loaded.guid, &desc, ns, &s);
+    let doc = xml::documentation(&loaded.guid, &blade.name, ns, &s);
+    let so = std::fs::read(spec.binary).map_err(|e| format!("cannot read the FMU binary {}: {e} (build it with `cargo build --release`)", spec.binary.display()))?;
+    if let Some(d) = spec.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d).map_err(|e| format!("cannot create {}: {e}", d.display()))?;
+    }
+    let f = std::fs::File::create(spec.out).map_err(|e| format!("cannot create {}: {e}", spec.out.display()))?;
+    let mut z = zip::ZipWriter::new(f);
+    let opt = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let mut add = |name: &str, bytes: &[u8]| -> Result<(), String> {
+        z.start_file(name, opt).map_err(|e| e.to_string())?;
+        z.write_all(bytes).map_err(|e| e.to_string())
+    };
+    add("modelDescription.xml", md.as_bytes())?;
+    add(&format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &so)?;
+    // without a blade file the embedded blade runs; fmu.toml records the station count
+    let cfg_written = if spec.blade.is_none() && spec.stations.is_none() { config::config_text(None, None, None) } else { cfg.clone() };
+    if spec.blade.is_some() || spec.stations.is_some() {
+        add(&format!("resources/{CONFIG_FILE}"), cfg_written.as_bytes())?;
+    } else {
+        add("resources/README.txt", b"This FMU runs the blade embedded in its binary (ffr-blade's default blade).\n")?;
+    }
+    for (n, b) in &files {
+        add(&format!("resources/{n}"), b)?;
+    }
+    add("documentation/index.html", doc.as_bytes())?;
+    z.finish().map_err(|e| e.to_string())?;
+    Ok(loaded.guid)
+}
