@@ -23,14 +23,14 @@ w = omega * np.array([np.sin(beta), 0.0, np.cos(beta)])
 p_root = e * np.array([np.cos(beta), 0.0, -np.sin(beta)])
 acc = np.cross(w, np.cross(w, p_root))
 t = np.linspace(0.0, 1.0, 1001)
-names = ["hub.omega[%d]" % k for k in (1, 2, 3)] + ["hub.acc[%d]" % k for k in (1, 2, 3)]
-cols = [np.full_like(t, w[0]), np.full_like(t, w[1]), np.full_like(t, w[2]), np.full_like(t, acc[0]), np.full_like(t, acc[1]), np.full_like(t, acc[2])]
+names = ["hub.%s[%d]" % (q, k) for q in ("omega", "omega_dot", "acc", "gravity") for k in (1, 2, 3)]
+cols = [np.full_like(t, x) for x in list(w) + [0.0, 0.0, 0.0] + list(acc) + [0.0, 0.0, 0.0]]
 gust = np.where((t > 0.2) & (t < 0.3), 0.25 * (1 - np.cos(2 * np.pi * (t - 0.2) / 0.1)), 0.0)
 for i in range(1, n + 1):
     r = (i - 0.5) / n  # strip centres
     lift = 2500.0 * r * r * (1 + gust)
-    names += ["aero[%d].force[2]" % i, "aero[%d].force[3]" % i]
-    cols += [-0.05 * lift, lift]
+    names += ["aero[%d].force[%d]" % (i, k) for k in (1, 2, 3)] + ["aero[%d].moment[%d]" % (i, k) for k in (1, 2, 3)]
+    cols += [0 * lift, -0.05 * lift, lift, 0 * lift, 0 * lift, 0 * lift]
 signals = np.array(list(zip(t, *cols)), dtype=[("time", np.double)] + [(nm, np.double) for nm in names])
 outputs = ["root.force[1]", "root.force[3]", "root.moment[1]", "root.moment[2]", "root.moment[3]", "tip.disp[2]", "tip.disp[3]", "tip.rot[1]"]
 res = fmpy.simulate_fmu(fmu, start_time=0.0, stop_time=1.0, output_interval=0.001, input=signals, output=outputs)

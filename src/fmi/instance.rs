@@ -127,7 +127,8 @@ impl Instance {
         self.fmu.blade.aero.stations.len()
     }
 
-    /// Logs a message of a status (errors always, the rest when logging is on).
+    /// Logs a message of a status: discards, errors and fatal errors always (a host must learn
+    /// why a call failed), warnings and information when logging is on for their category.
     pub fn log(&self, status: Status, message: &str) {
         let cat = match status {
             Status::Ok => "logAll",
@@ -137,7 +138,7 @@ impl Instance {
             Status::Fatal => "logStatusFatal",
         };
         let idx = LOG_CATEGORIES.iter().position(|(c, _)| *c == cat).unwrap_or(4);
-        if status >= Status::Error || (self.logging_on && self.categories[idx]) {
+        if status >= Status::Discard || (self.logging_on && self.categories[idx]) {
             (self.log)(status, cat, message);
         }
     }

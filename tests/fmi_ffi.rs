@@ -1,0 +1,374 @@
+//! The C API in-process: state machine, error paths, state bytes, equality with the library's
+//! time integration, several instances. (The importers' view is in tests/python.)
+#![cfg(target_arch = "x86_64")]
+
+use ffr_blade::fmi::config;
+use ffr_blade::fmi::ffi::*;
+use ffr_blade::fmi::variables::*;
+use ffr_blade::model::dynamics::{DynamicsOptions, Inputs, Outputs, Simulator};
+use nalgebra::Vector3;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::sync::Mutex;
+
+static LOG: Mutex<Vec<(i32, String)>> = Mutex::new(Vec::new());
+
+/// A logger for the tests. On x86-64 System V a variadic call passes its first six integer
+/// arguments in the same registers as a fixed one, so reading the single "%s" argument as a
+/// sixth parameter is what a C logger with vsnprintf would see.
+unsafe extern "C" fn logger(_env: *mut c_void, _name: *const c_char, status: i32, _cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
+    assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s", "the logger must be called with \"%s\"");
+    LOG.lock().unwrap().push((status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
+}
+
+fn callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        // SAFETY: see `logger`.
+        logger: Some(unsafe { std::mem::transmute::<unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, *const c_char), fmi2CallbackLogger>(logger) }),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    }
+}
+
+fn logged(fragment: &str) -> bool {
+    LOG.lock().unwrap().iter().any(|(_, m)| m.contains(fragment))
+}
+
+struct Fmu {
+    c: fmi2Component,
+    _cb: Box<fmi2CallbackFunctions>,
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+fn guid() -> CString {
+    CString::new(config::embedded(None).unwrap().guid).unwrap()
+}
+
+fn instantiate(guid: &CStr) -> Option<Fmu> {
+    let cb = Box::new(callbacks());
+    let name = CString::new("test").unwrap();
+    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0) };
+    (!c.is_null()).then_some(Fmu { c, _cb: cb })
+}
+
+fn initialised() -> Fmu {
+    let f = instantiate(&guid()).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK);
+    }
+    f
+}
+
+fn set(f: &Fmu, vr: u32, v: f64) -> fmi2Status {
+    unsafe { fmi2SetReal(f.c, &vr, 1, &v) }
+}
+
+fn get(f: &Fmu, vr: u32) -> f64 {
+    let mut v = f64::NAN;
+    assert_eq!(unsafe { fmi2GetReal(f.c, &vr, 1, &mut v) }, fmi2OK);
+    v
+}
+
+fn aero_force_z(i: usize) -> u32 {
+    STATION_BASE + STATION_STRIDE * i as u32 + OFF_AERO_FORCE + 2
+}
+
+#[test]
+fn outputs_equal_the_library_time_integration_bitwise() {
+    let f = instantiate(&guid()).unwrap();
+    let blade = config::embedded(None).unwrap().blade;
+    let ns = blade.aero.stations.len();
+    unsafe {
+        fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0);
+        fmi2EnterInitializationMode(f.c);
+    }
+    set(&f, VR_HUB_OMEGA + 2, 44.4);
+    set(&f, VR_HUB_GRAVITY + 2, -9.81);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+    // the FMU's default parameters: nodal, h_max 1 ms, ρ∞ 0.8, steady initial state
+    let opts = DynamicsOptions { initial: ffr_blade::model::dynamics::InitialState::Steady, ..DynamicsOptions::default() };
+    let mut sim = Simulator::new(&blade, opts).unwrap();
+    let mut inputs = Inputs::new(ns, Default::default());
+    inputs.motion.omega = Vector3::new(0.0, 0.0, 44.4);
+    inputs.motion.gravity = Vector3::new(0.0, 0.0, -9.81);
+    sim.initialize(0.0, &inputs).unwrap();
+    let mut out = Outputs::new(ns);
+    let (mut t, h) = (0.0, 0.0025);
+    for k in 0..200 {
+        let load = 800.0 * (0.05 * k as f64).sin();
+        for i in 0..ns {
+            set(&f, aero_force_z(i), load * (i + 1) as f64 / ns as f64);
+            inputs.aero_force[i].z = load * (i + 1) as f64 / ns as f64;
+        }
+        assert_eq!(unsafe { fmi2DoStep(f.c, t, h, 1) }, fmi2OK);
+        sim.step(&inputs, h).unwrap();
+        t += h;
+        sim.outputs(&mut out);
+        for k3 in 0..3 {
+            assert_eq!(get(&f, VR_ROOT_FORCE + k3), out.root_force[k3 as usize]);
+            assert_eq!(get(&f, VR_ROOT_MOMENT + k3), out.root_moment[k3 as usize]);
+            assert_eq!(get(&f, VR_TIP_DISP + k3), out.tip_disp[k3 as usize]);
+            assert_eq!(get(&f, STATION_BASE + STATION_STRIDE * 3 + OFF_AERO_ROT + k3), out.aero_rot[3][k3 as usize]);
+        }
+    }
+    let mut last = 0.0;
+    assert_eq!(unsafe { fmi2GetRealStatus(f.c, 2, &mut last) }, fmi2OK);
+    assert!((last - t).abs() < 1e-12);
+}
+
+#[test]
+fn null_pointers_and_foreign_handles_are_errors_not_crashes() {
+    unsafe {
+        let null = std::ptr::null_mut();
+        assert_eq!(fmi2SetupExperiment(null, 0, 0.0, 0.0, 0, 0.0), fmi2Error);
+        assert_eq!(fmi2EnterInitializationMode(null), fmi2Error);
+        assert_eq!(fmi2DoStep(null, 0.0, 1e-3, 0), fmi2Error);
+        assert_eq!(fmi2GetReal(null, std::ptr::null(), 0, std::ptr::null_mut()), fmi2Error);
+        assert_eq!(fmi2Reset(null), fmi2Error);
+        fmi2FreeInstance(null);
+        let mut garbage = [0u64; 8];
+        assert_eq!(fmi2Terminate(garbage.as_mut_ptr() as fmi2Component), fmi2Error);
+        // instantiate with NULL arguments
+        let g = guid();
+        assert!(fmi2Instantiate(std::ptr::null(), fmi2CoSimulation, g.as_ptr(), std::ptr::null(), &callbacks(), 0, 0).is_null());
+        let name = CString::new("x").unwrap();
+        assert!(fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, std::ptr::null(), std::ptr::null(), &callbacks(), 0, 0).is_null());
+        assert!(fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, g.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0).is_null());
+        assert!(fmi2Instantiate(name.as_ptr(), 0, g.as_ptr(), std::ptr::null(), &callbacks(), 0, 0).is_null(), "model exchange is refused");
+    }
+    let f = initialised();
+    unsafe {
+        let mut v = 0.0;
+        assert_eq!(fmi2GetReal(f.c, std::ptr::null(), 1, &mut v), fmi2Error);
+    }
+    assert!(logged("must not be NULL"));
+}
+
+#[test]
+fn wrong_guid_is_refused() {
+    let bad = CString::new("{00000000-0000-4000-8000-000000000000}").unwrap();
+    assert!(instantiate(&bad).is_none());
+    assert!(logged("does not match"));
+}
+
+#[test]
+fn illegal_call_sequences() {
+    let f = instantiate(&guid()).unwrap();
+    unsafe {
+        assert_eq!(fmi2DoStep(f.c, 0.0, 1e-3, 0), fmi2Error);
+        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2Error);
+        let (vr, mut v) = (VR_ROOT_FORCE, 0.0);
+        assert_eq!(fmi2GetReal(f.c, &vr, 1, &mut v), fmi2Error);
+        // the illegal calls did not spoil the instance
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2Error);
+        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2Error);
+        assert_eq!(fmi2DoStep(f.c, 0.0, 1e-3, 0), fmi2OK);
+        assert_eq!(fmi2Terminate(f.c), fmi2OK);
+        assert_eq!(fmi2DoStep(f.c, 1e-3, 1e-3, 0), fmi2Error);
+        assert_eq!(fmi2Reset(f.c), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+    }
+    assert!(logged("Illegal call sequence"));
+}
+
+#[test]
+fn bad_values_and_references() {
+    let f = initialised();
+    unsafe {
+        let (vr, mut v) = (99_999u32, 0.0);
+        assert_eq!(fmi2GetReal(f.c, &vr, 1, &mut v), fmi2Error);
+        assert!(logged("unknown value reference 99999"));
+    }
+    let f = initialised();
+    assert_eq!(set(&f, VR_HUB_OMEGA + 2, f64::NAN), fmi2Error);
+    assert!(logged("hub.omega[3]"));
+    let f = initialised();
+    assert_eq!(set(&f, aero_force_z(4), f64::INFINITY), fmi2Error);
+    assert!(logged("aero[5].force[3]"));
+    let f = initialised();
+    unsafe {
+        let (vr, mut i) = (VR_ROOT_FORCE, 0i32);
+        assert_eq!(fmi2GetInteger(f.c, &vr, 1, &mut i), fmi2Error);
+        assert!(logged("is not an Integer"));
+    }
+    let f = initialised();
+    assert_eq!(set(&f, VR_H_MAX, 1e-4), fmi2Error, "fixed parameter after initialisation");
+    let f = initialised();
+    assert_eq!(set(&f, VR_ROOT_FORCE, 1.0), fmi2Error, "outputs cannot be set");
+    let f = initialised();
+    unsafe {
+        assert_eq!(fmi2DoStep(f.c, 0.0, 0.0, 0), fmi2Error);
+    }
+    let f = initialised();
+    unsafe {
+        assert_eq!(fmi2DoStep(f.c, 0.0, -1e-3, 0), fmi2Error);
+    }
+    let f = initialised();
+    unsafe {
+        assert_eq!(fmi2DoStep(f.c, 0.5, 1e-3, 0), fmi2Error, "communication point mismatch");
+    }
+    assert!(logged("but the FMU is at t = 0"));
+}
+
+fn snapshot(f: &Fmu) -> Vec<u8> {
+    unsafe {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(f.c, &mut st), fmi2OK);
+        let mut n = 0usize;
+        assert_eq!(fmi2SerializedFMUstateSize(f.c, st, &mut n), fmi2OK);
+        let mut b = vec![0u8; n];
+        assert_eq!(fmi2SerializeFMUstate(f.c, st, b.as_mut_ptr() as *mut c_char, n), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(f.c, &mut st), fmi2OK);
+        assert!(st.is_null());
+        b
+    }
+}
+
+fn load(f: &Fmu, b: &[u8]) -> fmi2Status {
+    unsafe {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        let s = fmi2DeSerializeFMUstate(f.c, b.as_ptr() as *const c_char, b.len(), &mut st);
+        if s != fmi2OK {
+            return s;
+        }
+        let r = fmi2SetFMUstate(f.c, st);
+        fmi2FreeFMUstate(f.c, &mut st);
+        r
+    }
+}
+
+#[test]
+fn truncated_corrupt_and_foreign_state_bytes_are_refused() {
+    let f = initialised();
+    set(&f, VR_HUB_OMEGA + 2, 30.0);
+    unsafe { fmi2DoStep(f.c, 0.0, 0.01, 0) };
+    let good = snapshot(&f);
+    let mut refused = 0;
+    for n in 0..good.len() {
+        let g = initialised();
+        assert_ne!(load(&g, &good[..n]), fmi2OK, "a {n}-byte prefix was accepted");
+        refused += 1;
+    }
+    for i in (0..good.len()).step_by(7) {
+        let g = initialised();
+        let mut b = good.clone();
+        b[i] ^= 0x5a;
+        assert_ne!(load(&g, &b), fmi2OK, "flipping byte {i} was accepted");
+        refused += 1;
+    }
+    // foreign: a state of an FMU with another station count
+    let other = config::embedded(Some(3)).unwrap();
+    let og = CString::new(other.guid).unwrap();
+    let _ = og;
+    let mut foreign = good.clone();
+    foreign[12] ^= 1; // GUID hash field, checksum fixed below
+    let body = foreign.len() - 8;
+    let sum = config::fnv1a(0xcbf2_9ce4_8422_2325, &foreign[..body]);
+    foreign[body..].copy_from_slice(&sum.to_le_bytes());
+    let g = initialised();
+    assert_eq!(load(&g, &foreign), fmi2Error);
+    assert!(logged("belongs to another FMU"));
+    assert!(refused > 100);
+    // and the good bytes still work, resuming exactly
+    let g = initialised();
+    assert_eq!(load(&g, &good), fmi2OK);
+    unsafe {
+        assert_eq!(fmi2DoStep(g.c, 0.01, 0.01, 0), fmi2OK);
+        assert_eq!(fmi2DoStep(f.c, 0.01, 0.01, 0), fmi2OK);
+    }
+    assert_eq!(get(&g, VR_TIP_DISP + 2), get(&f, VR_TIP_DISP + 2));
+}
+
+#[test]
+fn instances_do_not_share_state() {
+    let run = |omega: f64, load: f64, interleave: Option<&Fmu>| -> f64 {
+        let f = initialised();
+        set(&f, VR_HUB_OMEGA + 2, omega);
+        set(&f, aero_force_z(9), load);
+        let mut t = 0.0;
+        for _ in 0..100 {
+            unsafe { assert_eq!(fmi2DoStep(f.c, t, 2e-3, 0), fmi2OK) };
+            if let Some(o) = interleave {
+                let tt = get(o, VR_TIP_DISP + 2);
+                assert!(tt.is_finite());
+            }
+            t += 2e-3;
+        }
+        get(&f, VR_TIP_DISP + 2)
+    };
+    let a = run(40.0, 500.0, None);
+    let b = run(20.0, -300.0, None);
+    let other = initialised();
+    set(&other, VR_HUB_OMEGA + 2, 20.0);
+    let a2 = run(40.0, 500.0, Some(&other));
+    assert_eq!(a, a2);
+    assert_ne!(a, b);
+}
+
+#[test]
+fn a_diverging_step_is_discarded_and_the_instance_recovers_from_a_saved_state() {
+    let f = initialised();
+    set(&f, VR_HUB_OMEGA + 2, 44.4);
+    unsafe { assert_eq!(fmi2DoStep(f.c, 0.0, 1e-3, 0), fmi2OK) };
+    let saved = snapshot(&f);
+    let before = get(&f, VR_TIP_DISP + 2);
+    for i in 0..10 {
+        set(&f, aero_force_z(i), 1e14);
+    }
+    unsafe {
+        assert_eq!(fmi2DoStep(f.c, 1e-3, 1e-3, 0), fmi2Discard);
+        let mut t = 0.0;
+        assert_eq!(fmi2GetRealStatus(f.c, 2, &mut t), fmi2OK);
+        assert!((t - 1e-3).abs() < 1e-15, "last successful time {t}");
+        assert_eq!(fmi2DoStep(f.c, 1e-3, 1e-3, 0), fmi2Error, "no stepping after a discard without a restore");
+    }
+    assert!(logged("discarded"));
+    assert_eq!(load(&f, &saved), fmi2OK);
+    assert_eq!(get(&f, VR_TIP_DISP + 2), before);
+    unsafe { assert_eq!(fmi2DoStep(f.c, 1e-3, 1e-3, 0), fmi2OK) };
+}
+
+#[test]
+fn modal_form_and_projection_parameters() {
+    let run = |modal: bool, projection: i32| -> f64 {
+        let f = instantiate(&guid()).unwrap();
+        unsafe {
+            fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0);
+            fmi2EnterInitializationMode(f.c);
+            let (vm, b) = (VR_MODAL, modal as i32);
+            assert_eq!(fmi2SetBoolean(f.c, &vm, 1, &b), fmi2OK);
+            let (vp, p) = (VR_PROJECTION, projection);
+            assert_eq!(fmi2SetInteger(f.c, &vp, 1, &p), fmi2OK);
+        }
+        set(&f, VR_HUB_OMEGA + 2, 44.4);
+        for i in 0..10 {
+            set(&f, aero_force_z(i), 500.0);
+        }
+        unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+        let mut t = 0.0;
+        for _ in 0..50 {
+            unsafe { assert_eq!(fmi2DoStep(f.c, t, 2e-3, 0), fmi2OK) };
+            t += 2e-3;
+        }
+        get(&f, VR_TIP_DISP + 2)
+    };
+    let nodal = run(false, 1);
+    let modal = run(true, 1);
+    assert!((nodal - modal).abs() < 1e-2 * nodal.abs(), "nodal {nodal} vs modal {modal}");
+    let f = instantiate(&guid()).unwrap();
+    unsafe {
+        let (vp, p) = (VR_PROJECTION, 3);
+        assert_eq!(fmi2SetInteger(f.c, &vp, 1, &p), fmi2Error);
+    }
+}

@@ -1,0 +1,115 @@
+//! modelDescription.xml and the binary's value-reference table come from one definition
+//! (modelDescription/variables.toml); this test fails if they disagree.
+
+use ffr_blade::fmi::variables::{resolve, Access, Slot, VarType};
+use ffr_blade::fmi::xml::model_description;
+use quick_xml::events::Event;
+use quick_xml::Reader;
+
+struct XmlVar {
+    name: String,
+    vr: u32,
+    causality: String,
+    variability: String,
+    ty: String,
+}
+
+fn parse(xml: &str) -> (Vec<XmlVar>, Vec<(usize, String)>, String) {
+    let mut r = Reader::from_str(xml);
+    let mut vars = Vec::new();
+    let mut outputs = Vec::new();
+    let mut guid = String::new();
+    let mut current: Option<XmlVar> = None;
+    let mut in_outputs = false;
+    loop {
+        match r.read_event().unwrap() {
+            Event::Eof => break,
+            Event::Start(e) | Event::Empty(e) => {
+                let attr = |k: &str| e.attributes().filter_map(|a| a.ok()).find(|a| a.key.as_ref() == k.as_bytes()).map(|a| a.unescape_value().unwrap().into_owned());
+                match e.name().as_ref() {
+                    b"fmiModelDescription" => guid = attr("guid").unwrap(),
+                    b"ScalarVariable" => {
+                        current = Some(XmlVar {
+                            name: attr("name").unwrap(),
+                            vr: attr("valueReference").unwrap().parse().unwrap(),
+                            causality: attr("causality").unwrap(),
+                            variability: attr("variability").unwrap(),
+                            ty: String::new(),
+                        })
+                    }
+                    b"Real" | b"Integer" | b"Boolean" | b"Enumeration" | b"String" => {
+                        if let Some(v) = current.as_mut() {
+                            v.ty = String::from_utf8(e.name().as_ref().to_vec()).unwrap();
+                        }
+                    }
+                    b"Outputs" => in_outputs = true,
+                    b"Unknown" if in_outputs => outputs.push((attr("index").unwrap().parse().unwrap(), attr("dependencies").unwrap_or_default())),
+                    _ => {}
+                }
+            }
+            Event::End(e) => match e.name().as_ref() {
+                b"ScalarVariable" => vars.push(current.take().unwrap()),
+                b"Outputs" => in_outputs = false,
+                _ => {}
+            },
+            _ => {}
+        }
+    }
+    (vars, outputs, guid)
+}
+
+#[test]
+fn xml_and_value_reference_table_agree() {
+    for stations in [1usize, 10, 37] {
+        let s: Vec<f64> = (0..stations).map(|i| i as f64).collect();
+        let xml = model_description("{guid}", "test", stations, &s);
+        let (vars, outputs, guid) = parse(&xml);
+        assert_eq!(guid, "{guid}");
+        // 12 hub inputs, 12 fixed outputs, 7 parameters, the station count; per station
+        // force 3, moment 3, disp 3, vel 3, rot 3, s 1, offset 2
+        assert_eq!(vars.len(), 12 + 12 + 7 + 1 + 18 * stations);
+        let mut seen = std::collections::HashSet::new();
+        for v in &vars {
+            assert!(seen.insert(v.vr), "value reference {} twice", v.vr);
+            let r = resolve(v.vr, stations).unwrap_or_else(|| panic!("{} ({}) not resolved by the binary", v.name, v.vr));
+            assert_eq!(r.name(), v.name, "vr {}", v.vr);
+            assert_eq!(r.def.causality, v.causality, "{}", v.name);
+            assert_eq!(r.def.variability, v.variability, "{}", v.name);
+            assert_eq!(r.def.ty.xml_element(), v.ty, "{}", v.name);
+            // inputs and outputs map into the right vectors
+            match (v.causality.as_str(), r.slot) {
+                ("input", Slot::Input(_)) | ("output", Slot::Output(_)) => {}
+                ("input", s) | ("output", s) => panic!("{} maps to {s:?}", v.name),
+                _ => {}
+            }
+            if v.causality == "input" || v.causality == "output" {
+                assert_eq!(r.def.ty, VarType::Real);
+                assert_eq!(r.def.ty.access(), Access::Real);
+            }
+        }
+        // every input slot and output slot is covered exactly once
+        let n_in = vars.iter().filter(|v| v.causality == "input").count();
+        let n_out = vars.iter().filter(|v| v.causality == "output").count();
+        assert_eq!(n_in, 12 + 6 * stations);
+        assert_eq!(n_out, 12 + 9 * stations);
+        assert_eq!(outputs.len(), n_out);
+        // root loads depend on inputs, deflections do not (no direct feedthrough)
+        for (idx, deps) in &outputs {
+            let v = &vars[idx - 1];
+            assert_eq!(v.causality, "output");
+            if v.name.starts_with("root.") {
+                assert!(!deps.is_empty(), "{} should list its feedthrough", v.name);
+                for d in deps.split_whitespace() {
+                    let i: usize = d.parse().unwrap();
+                    assert_eq!(vars[i - 1].causality, "input");
+                }
+            } else {
+                assert!(deps.is_empty(), "{} has no direct feedthrough", v.name);
+            }
+        }
+        // references outside the table are refused
+        assert!(resolve(0, stations).is_none());
+        assert!(resolve(99_999, stations).is_none());
+        assert!(resolve(ffr_blade::fmi::variables::STATION_BASE + ffr_blade::fmi::variables::STATION_STRIDE * stations as u32, stations).is_none());
+    }
+}

@@ -1,0 +1,31 @@
+"""Fixtures: the packaged default FMU and FMUs built on the fly with `ffr-blade package`."""
+import os
+import subprocess
+
+import pytest
+
+ROOT = os.environ.get("FFR_BLADE_ROOT", os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+CLI = os.path.join(ROOT, "target", "release", "ffr-blade")
+
+
+def package(tmp_path, blade=None, stations=None, name="blade.fmu"):
+    out = os.path.join(str(tmp_path), name)
+    cmd = [CLI, "package", "--out", out]
+    if blade:
+        cmd.insert(2, blade)
+    if stations:
+        cmd += ["--stations", str(stations)]
+    subprocess.run(cmd, check=True, capture_output=True)
+    return out
+
+
+@pytest.fixture(scope="session")
+def default_fmu():
+    path = os.path.join(ROOT, "target", "fmu", "ffr_blade.fmu")
+    assert os.path.exists(path), "build it first: bash packaging/build-fmu.sh"
+    return path
+
+
+@pytest.fixture(scope="session")
+def uniform_fmu(tmp_path_factory):
+    return package(tmp_path_factory.mktemp("uniform"), os.path.join(ROOT, "tests", "fixtures", "fmu_uniform.toml"))
