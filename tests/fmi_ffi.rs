@@ -10,14 +10,14 @@ use nalgebra::Vector3;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
-static LOG: Mutex<Vec<(i32, String)>> = Mutex::new(Vec::new());
+static LOG: Mutex<Vec<(String, i32, String)>> = Mutex::new(Vec::new());
 
 /// A logger for the tests. On x86-64 System V a variadic call passes its first six integer
 /// arguments in the same registers as a fixed one, so reading the single "%s" argument as a
 /// sixth parameter is what a C logger with vsnprintf would see.
-unsafe extern "C" fn logger(_env: *mut c_void, _name: *const c_char, status: i32, _cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
+unsafe extern "C" fn logger(_env: *mut c_void, name: *const c_char, status: i32, _cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
     assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s", "the logger must be called with \"%s\"");
-    LOG.lock().unwrap().push((status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
+    LOG.lock().unwrap().push((CStr::from_ptr(name).to_string_lossy().into_owned(), status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
 }
 
 fn callbacks() -> fmi2CallbackFunctions {
@@ -32,7 +32,7 @@ fn callbacks() -> fmi2CallbackFunctions {
 }
 
 fn logged(fragment: &str) -> bool {
-    LOG.lock().unwrap().iter().any(|(_, m)| m.contains(fragment))
+    LOG.lock().unwrap().iter().any(|(_, _, m)| m.contains(fragment))
 }
 
 struct Fmu {
@@ -371,4 +371,90 @@ fn modal_form_and_projection_parameters() {
         let (vp, p) = (VR_PROJECTION, 3);
         assert_eq!(fmi2SetInteger(f.c, &vp, 1, &p), fmi2Error);
     }
+}
+
+#[test]
+fn resource_locations() {
+    use config::resource_dir;
+    use std::path::PathBuf;
+    assert_eq!(resource_dir("file:///tmp/a%20b/res/").unwrap(), PathBuf::from("/tmp/a b/res/"));
+    assert_eq!(resource_dir("file:///tmp/a%20b/res").unwrap(), PathBuf::from("/tmp/a b/res"));
+    assert_eq!(resource_dir("file:/tmp/x/res").unwrap(), PathBuf::from("/tmp/x/res"));
+    assert_eq!(resource_dir("file://localhost/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
+    assert_eq!(resource_dir("file:///tmp/100%25/r").unwrap(), PathBuf::from("/tmp/100%/r"));
+    assert_eq!(resource_dir("/plain/path").unwrap(), PathBuf::from("/plain/path"));
+    assert!(resource_dir("file://otherhost/tmp").is_err());
+    assert!(resource_dir("http://example.org/x").is_err());
+    assert!(resource_dir("file:///bad%zz").is_err());
+}
+
+#[test]
+fn a_packaged_blade_loads_from_a_resources_directory_with_spaces_and_percent() {
+    let dir = std::env::temp_dir().join(format!("ffr blade %41 {}", std::process::id())).join("resources");
+    std::fs::create_dir_all(&dir).unwrap();
+    let blade = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fmu_uniform.toml");
+    std::fs::copy(&blade, dir.join("fmu_uniform.toml")).unwrap();
+    let cfg = config::config_text(Some("fmu_uniform.toml"), None, Some(5));
+    std::fs::write(dir.join(config::CONFIG_FILE), &cfg).unwrap();
+    let expected = config::load(Some(&dir)).unwrap();
+    assert_eq!(expected.blade.aero.stations.len(), 5);
+    // percent-encode the path as an importer would, with and without a trailing slash
+    let enc: String = dir.to_str().unwrap().bytes().map(|b| match b {
+        b'/' | b'a'..=b'z' | b'A'..=b'Z' | b'0'..=b'9' | b'-' | b'_' | b'.' => (b as char).to_string(),
+        o => format!("%{o:02X}"),
+    }).collect();
+    for uri in [format!("file://{enc}"), format!("file://{enc}/"), format!("file:{enc}")] {
+        let cb = Box::new(callbacks());
+        let name = CString::new("res").unwrap();
+        let g = CString::new(expected.guid.clone()).unwrap();
+        let u = CString::new(uri.clone()).unwrap();
+        let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, g.as_ptr(), u.as_ptr(), &*cb, 0, 0) };
+        assert!(!c.is_null(), "{uri}");
+        let f = Fmu { c, _cb: cb };
+        let mut n = 0;
+        let vr = VR_STATIONS;
+        unsafe {
+            fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0);
+            fmi2EnterInitializationMode(f.c);
+            assert_eq!(fmi2GetInteger(f.c, &vr, 1, &mut n), fmi2OK);
+        }
+        assert_eq!(n, 5);
+    }
+    // the embedded blade's GUID does not open these resources
+    assert!(instantiate_at(&guid(), &format!("file://{enc}")).is_none());
+}
+
+fn instantiate_at(guid: &CStr, uri: &str) -> Option<Fmu> {
+    let cb = Box::new(callbacks());
+    let name = CString::new("at").unwrap();
+    let u = CString::new(uri).unwrap();
+    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), u.as_ptr(), &*cb, 0, 0) };
+    (!c.is_null()).then_some(Fmu { c, _cb: cb })
+}
+
+#[test]
+fn logging_on_is_honoured() {
+    let count = |on: i32, name: &str| {
+        let cb = Box::new(callbacks());
+        let n = CString::new(name).unwrap();
+        let g = guid();
+        let c = unsafe { fmi2Instantiate(n.as_ptr(), fmi2CoSimulation, g.as_ptr(), std::ptr::null(), &*cb, 0, on) };
+        let f = Fmu { c, _cb: cb };
+        unsafe {
+            fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0);
+            fmi2EnterInitializationMode(f.c);
+            fmi2ExitInitializationMode(f.c);
+            // an error is logged whatever loggingOn says
+            assert_eq!(fmi2DoStep(f.c, 0.0, -1.0, 0), fmi2Error);
+        }
+        drop(f);
+        let log = LOG.lock().unwrap();
+        let mine: Vec<&(String, i32, String)> = log.iter().filter(|(i, _, _)| i == name).collect();
+        (mine.iter().filter(|(_, s, _)| *s == fmi2OK).count(), mine.iter().filter(|(_, s, _)| *s == fmi2Error).count())
+    };
+    let (info_off, err_off) = count(0, "logging-off");
+    let (info_on, err_on) = count(1, "logging-on");
+    assert_eq!(info_off, 0);
+    assert!(info_on >= 2, "instantiation and initialisation are logged");
+    assert_eq!((err_off, err_on), (1, 1));
 }

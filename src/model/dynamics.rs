@@ -91,6 +91,13 @@ impl Inputs {
     pub fn new(stations: usize, motion: HubMotion) -> Inputs {
         Inputs { motion, aero_force: vec![Vector3::zeros(); stations], aero_moment: vec![Vector3::zeros(); stations] }
     }
+    /// Copies another set of inputs of the same size in place (no allocation).
+    pub fn copy_from(&mut self, o: &Inputs) {
+        self.motion = o.motion;
+        self.aero_force.copy_from_slice(&o.aero_force);
+        self.aero_moment.copy_from_slice(&o.aero_moment);
+    }
+
     fn check(&self) -> Result<(), DynamicsError> {
         let m = &self.motion;
         for (name, v) in [("hub.omega", m.omega), ("hub.omega_dot", m.omega_dot), ("hub.acc", m.acc), ("hub.gravity", m.gravity)] {
@@ -586,7 +593,7 @@ impl Simulator {
             Ok(()) => {
                 self.factored = Some((inputs.motion, h));
                 self.time += dt;
-                self.inputs.clone_from(inputs);
+                self.inputs.copy_from(inputs);
                 self.sync();
                 Ok(())
             }
@@ -680,7 +687,10 @@ impl Simulator {
     /// Replaces the held inputs (for outputs at the current time).
     pub fn set_inputs(&mut self, inputs: &Inputs) -> Result<(), DynamicsError> {
         inputs.check()?;
-        self.inputs.clone_from(inputs);
+        if inputs.aero_force.len() != self.inputs.aero_force.len() || inputs.aero_moment.len() != self.inputs.aero_moment.len() {
+            return Err(DynamicsError::Input(format!("expected {} aero stations", self.inputs.aero_force.len())));
+        }
+        self.inputs.copy_from(inputs);
         Ok(())
     }
 

@@ -1,0 +1,79 @@
+//! fmi2DoStep allocates nothing: a counting global allocator around the whole test binary.
+#![cfg(target_arch = "x86_64")]
+
+use ffr_blade::fmi::config;
+use ffr_blade::fmi::ffi::*;
+use ffr_blade::fmi::variables::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::ffi::CString;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        System.alloc(l)
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        System.dealloc(p, l)
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        System.realloc(p, l, n)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn steps(modal: bool) -> usize {
+    let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
+    let guid = CString::new(config::embedded(None).unwrap().guid).unwrap();
+    let name = CString::new("alloc").unwrap();
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        assert!(!c.is_null());
+        fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+        fmi2EnterInitializationMode(c);
+        let (vm, b) = (VR_MODAL, modal as i32);
+        fmi2SetBoolean(c, &vm, 1, &b);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
+        let mut t = 0.0;
+        let vr_w = VR_HUB_OMEGA + 2;
+        let vr_f: Vec<u32> = (0..10).map(|i| STATION_BASE + STATION_STRIDE * i + OFF_AERO_FORCE + 2).collect();
+        let outs: Vec<u32> = (0..3).map(|k| VR_ROOT_FORCE + k).chain((0..3).map(|k| VR_TIP_DISP + k)).collect();
+        let mut vals = vec![0.0; outs.len()];
+        let mut l = vec![0.0; 10];
+        // warm up: the first steps factorise and size everything
+        for k in 0..5 {
+            let w = 44.4;
+            fmi2SetReal(c, &vr_w, 1, &w);
+            assert_eq!(fmi2DoStep(c, t, 2e-3, 0), fmi2OK);
+            t += 2e-3;
+            let _ = k;
+        }
+        let before = ALLOCS.load(Ordering::SeqCst);
+        for k in 0..500 {
+            // changing loads and hub motion every step, step sizes that need substeps
+            let w = 44.4 + 1e-3 * k as f64;
+            fmi2SetReal(c, &vr_w, 1, &w);
+            l.iter_mut().for_each(|x| *x = 300.0 * (k as f64 * 0.1).sin());
+            fmi2SetReal(c, vr_f.as_ptr(), vr_f.len(), l.as_ptr());
+            let h = if k % 3 == 0 { 2.5e-3 } else { 1e-3 };
+            assert_eq!(fmi2DoStep(c, t, h, 0), fmi2OK);
+            fmi2GetReal(c, outs.as_ptr(), outs.len(), vals.as_mut_ptr());
+            t += h;
+        }
+        let after = ALLOCS.load(Ordering::SeqCst);
+        fmi2FreeInstance(c);
+        after - before
+    }
+}
+
+#[test]
+fn do_step_set_real_and_get_real_allocate_nothing() {
+    assert_eq!(steps(false), 0, "nodal form allocated");
+    assert_eq!(steps(true), 0, "modal form allocated");
+}
