@@ -196,6 +196,22 @@ fn ensure_parent(path: &std::path::Path) -> Result<(), String> {
     }
 }
 
+/// Writes a CSV table to `path`, or to standard output when there is no other output.
+fn emit_table(text: &str, path: Option<&PathBuf>, to_stdout: bool) -> Result<(), String> {
+    match path {
+        Some(p) => {
+            ensure_parent(p)?;
+            std::fs::write(p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+        }
+        None => {
+            if to_stdout {
+                print!("{text}");
+            }
+            Ok(())
+        }
+    }
+}
+
 fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>, compare: bool) -> Result<(), String> {
     let blade = load(m)?;
     let nominal = blade.rotor.nominal_speed;
@@ -218,15 +234,7 @@ fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_pa
         results.push((*p, c));
     }
     let table: Vec<(Projection, &Campbell)> = results.iter().map(|(p, c)| (*p, c)).collect();
-    let text = campbell_csv(&table);
-    match csv {
-        Some(path) => {
-            ensure_parent(path)?;
-            std::fs::write(path, &text).map_err(|e| format!("cannot write {}: {e}", path.display()))?
-        }
-        None if plot_path.is_none() => print!("{text}"),
-        None => {}
-    }
+    emit_table(&campbell_csv(&table), csv, plot_path.is_none())?;
     if let Some(path) = plot_path {
         ensure_parent(path)?;
         let names: Vec<String> = results.iter().map(|(p, _)| p.to_string()).collect();
@@ -291,15 +299,7 @@ fn run_simulate(path: Option<&PathBuf>, s: &simulate::Settings, csv: Option<&Pat
     }
     let wall = t0.elapsed().as_secs_f64();
     eprintln!("{}: {:.3} s simulated in {:.3} s ({:.0}× real time)", blade.name, s.duration, wall, s.duration / wall.max(1e-12));
-    let text = simulate::csv(&rows);
-    match csv {
-        Some(p) => {
-            ensure_parent(p)?;
-            std::fs::write(p, &text).map_err(|e| format!("cannot write {}: {e}", p.display()))?
-        }
-        None if plot_path.is_none() => print!("{text}"),
-        None => {}
-    }
+    emit_table(&simulate::csv(&rows), csv, plot_path.is_none())?;
     if let Some(p) = plot_path {
         ensure_parent(p)?;
         plot::time_svg(p, &format!("{}: {} scenario", blade.name, s.scenario.name()), &rows)?;
