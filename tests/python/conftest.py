@@ -8,9 +8,15 @@ ROOT = os.environ.get("FFR_BLADE_ROOT", os.path.dirname(os.path.dirname(os.path.
 CLI = os.path.join(ROOT, "target", "release", "ffr-blade")
 
 
+def shipped_binary():
+    """The binary packaging/build-fmu.sh ships: the glibc-2.17 build when it exists."""
+    z = os.path.join(ROOT, "target", "x86_64-unknown-linux-gnu", "release", "libffr_blade.so")
+    return z if os.path.exists(z) else os.path.join(ROOT, "target", "release", "libffr_blade.so")
+
+
 def package(tmp_path, blade=None, stations=None, name="blade.fmu"):
     out = os.path.join(str(tmp_path), name)
-    cmd = [CLI, "package", "--out", out]
+    cmd = [CLI, "package", "--binary", shipped_binary(), "--out", out]
     if blade:
         cmd.insert(2, blade)
     if stations:
