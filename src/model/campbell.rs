@@ -76,12 +76,33 @@ fn relabel(lines: &mut [Line], si: usize) {
 /// Campbell diagram of `count` lines over `speeds` (rad/s).
 pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -> Result<Campbell, ModalError> {
     let mass = model.mass.to_dense();
-    let extra = (count / 2).max(4);
+    let extra = (count / 2).clamp(3, 4);
+    // the speeds are independent: solve them on all cores, then track sequentially
+    let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(speeds.len().max(1));
+    let solve = |si: usize| modes_at(model, &steady_rotation(rotor, speeds[si]), if si == 0 { count } else { count + extra });
+    let mut all: Vec<Option<Result<Vec<Mode>, ModalError>>> = (0..speeds.len()).map(|_| None).collect();
+    if workers <= 1 {
+        for (si, slot) in all.iter_mut().enumerate() {
+            *slot = Some(solve(si));
+        }
+    } else {
+        std::thread::scope(|scope| {
+            let chunks: Vec<_> = all.chunks_mut(speeds.len().div_ceil(workers)).enumerate().collect();
+            let per = speeds.len().div_ceil(workers);
+            for (c, chunk) in chunks {
+                let solve = &solve;
+                scope.spawn(move || {
+                    for (k, slot) in chunk.iter_mut().enumerate() {
+                        *slot = Some(solve(c * per + k));
+                    }
+                });
+            }
+        });
+    }
     let mut lines: Vec<Line> = Vec::new();
     let mut last: Vec<Vec<faer::c64>> = Vec::new();
-    for (si, &speed) in speeds.iter().enumerate() {
-        let motion = steady_rotation(rotor, speed);
-        let cand = modes_at(model, &motion, if si == 0 { count } else { count + extra })?;
+    for (si, res) in all.into_iter().enumerate() {
+        let cand = res.unwrap_or(Err(ModalError::NoConvergence))?;
         if si == 0 {
             let labels = label_modes(&cand);
             for (m, label) in cand.iter().zip(labels) {

@@ -496,18 +496,7 @@ impl FfrModel {
         let a0 = motion.acc - motion.gravity;
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
-        // Σᵢⱼ Jᵢⱼ eᵢ × (L eⱼ) = ∫ρ u × (L u) dA
-        let cross_moment = |j: &Matrix3<f64>, l: &Matrix3<f64>| {
-            let mut m = Vector3::zeros();
-            for i in 0..3 {
-                for k in 0..3 {
-                    if j[(i, k)] != 0.0 {
-                        m += j[(i, k)] * Vector3::ith(i, 1.0).cross(&(l * Vector3::ith(k, 1.0)));
-                    }
-                }
-            }
-            m
-        };
+        let cross_moment = super::section::cross_moment;
         for smp in &self.samples {
             let map = self.map(smp.element);
             let (mut x, mut xd, mut xdd) = (nalgebra::Vector6::zeros(), nalgebra::Vector6::zeros(), nalgebra::Vector6::zeros());

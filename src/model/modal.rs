@@ -224,6 +224,8 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
                 raw.push((c64::new((-lam[i]).sqrt(), 0.0), (-lam[i]).sqrt(), -1.0, eta));
             }
         }
+    } else if matches!(model.damping, DampingMatrix::None) && lam[..nb].iter().all(|l| *l > 1e-12 * scale * scale) {
+        raw = conservative_gyroscopic(&lam[..nb], &chat, &mr)?;
     } else {
         // Balanced state u = d η, v = η̇ with dᵢ = sqrt|λᵢ| (all entries of the order of the
         // frequencies, which the QR iteration needs far fewer sweeps for):
@@ -314,6 +316,65 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
         })
         .collect();
     Ok(modes)
+}
+
+/// The undamped gyroscopic problem (I + ΔM) η̈ + Ĝ η̇ + Λ η = 0 with Ĝ skew, Λ > 0 and
+/// I + ΔM positive definite (a conservative rotating blade): with L Lᵀ = I + ΔM,
+/// K' = L⁻¹ Λ L⁻ᵀ = U S Uᵀ and G'' = Uᵀ L⁻¹ Ĝ L⁻ᵀ U, the state (√S ξ, ξ̇) obeys ż = A z with
+/// A = [[0, √S], [−√S, −G'']] real skew-symmetric, so −iA is Hermitian: its real eigenvalues
+/// μ give s = iμ. A Hermitian eigensolver is several times cheaper than the general one.
+fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<Vec<(c64, f64, f64, Vec<c64>)>, ModalError> {
+    let nb = lam.len();
+    let ms = Mat::from_fn(nb, nb, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+    let llt = ms.llt(Side::Lower).map_err(|_| ModalError::MassNotPositive)?;
+    let l = llt.L();
+    // L⁻¹ A L⁻ᵀ for symmetric A is L⁻¹ (L⁻¹ A)ᵀ; for skew A the same with a sign
+    let congruence = |a: Mat<f64>, sign: f64| {
+        let mut x = a;
+        solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
+        let mut y = x.transpose().to_owned();
+        solve_lower_triangular_in_place(l, y.as_mut(), Par::Seq);
+        Mat::from_fn(nb, nb, |i, j| sign * y[(i, j)])
+    };
+    let kp = congruence(Mat::from_fn(nb, nb, |i, j| if i == j { lam[i] } else { 0.0 }), 1.0);
+    let kps = Mat::from_fn(nb, nb, |i, j| 0.5 * (kp[(i, j)] + kp[(j, i)]));
+    let gp = congruence(g.clone(), -1.0);
+    let e = kps.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
+    let u = e.U().to_owned();
+    let d: Vec<f64> = (0..nb).map(|i| e.S()[i].max(0.0).sqrt()).collect();
+    let g2 = u.transpose() * &gp * &u;
+    // H = −i A
+    let h = Mat::<c64>::from_fn(2 * nb, 2 * nb, |i, j| {
+        let a = match (i < nb, j < nb) {
+            (true, true) => 0.0,
+            (true, false) => if j - nb == i { d[i] } else { 0.0 },
+            (false, true) => if i - nb == j { -d[j] } else { 0.0 },
+            (false, false) => -g2[(i - nb, j - nb)],
+        };
+        c64::new(0.0, -a)
+    });
+    let he = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
+    let z = he.U();
+    let scale = d.iter().fold(0.0f64, |m, x| m.max(*x));
+    let mut out = Vec::new();
+    for idx in 0..2 * nb {
+        let mu = he.S()[idx].re;
+        if mu <= 1e-9 * scale {
+            continue;
+        }
+        // ξ'' = u / √S, ξ = U ξ'', η = L⁻ᵀ ξ
+        let xi2: Vec<c64> = (0..nb).map(|r| z[(r, idx)] / d[r].max(f64::MIN_POSITIVE)).collect();
+        let mut eta: Vec<c64> = (0..nb).map(|r| (0..nb).map(|k| xi2[k] * u[(r, k)]).sum()).collect();
+        for i in (0..nb).rev() {
+            let mut acc = eta[i];
+            for k in i + 1..nb {
+                acc -= eta[k] * l[(k, i)];
+            }
+            eta[i] = acc / l[(i, i)];
+        }
+        out.push((c64::new(0.0, mu), mu, 0.0, eta));
+    }
+    Ok(out)
 }
 
 /// Tip node motion of a mode (translation, rotation) in the root frame.

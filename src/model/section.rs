@@ -95,6 +95,13 @@ impl Field {
     }
 }
 
+/// ∫ρ u × (L u) dA = Σᵢⱼ Jᵢⱼ eᵢ × (L eⱼ) for symmetric J: with N = L J this is
+/// Σᵢ eᵢ × N₍:,ᵢ₎ = (N₃₂ − N₂₃, N₁₃ − N₃₁, N₂₁ − N₁₂).
+pub fn cross_moment(j: &Matrix3<f64>, l: &Matrix3<f64>) -> Vector3<f64> {
+    let m = l * j;
+    Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)])
+}
+
 /// Σᵢⱼ Jᵢⱼ ẽᵢ A ẽⱼ = ∫ρ ũ A ũ dA.
 fn tilde_quad(j: &Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
     let e = [Vector3::x(), Vector3::y(), Vector3::z()].map(|v| tilde(&v));
@@ -137,16 +144,7 @@ impl MassPoint {
         v.fixed_rows_mut::<3>(0).copy_from(&(self.m * (b0 - f.a * self.c)));
         if proj == Projection::Complemented {
             // ∫ρ u_A × (b0 − Ã u_A) = m c × b0 − Σᵢⱼ Jᵢⱼ eᵢ × (Ã eⱼ)
-            let mut mom = (self.m * self.c).cross(&b0);
-            for i in 0..3 {
-                for k in 0..3 {
-                    if self.j[(i, k)] != 0.0 {
-                        let ei = Vector3::ith(i, 1.0);
-                        let ek = Vector3::ith(k, 1.0);
-                        mom -= self.j[(i, k)] * ei.cross(&(f.a * ek));
-                    }
-                }
-            }
+            let mom = (self.m * self.c).cross(&b0) - cross_moment(&self.j, &f.a);
             v.fixed_rows_mut::<3>(3).copy_from(&mom);
         }
         v

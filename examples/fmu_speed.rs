@@ -1,0 +1,52 @@
+//! The FMU's own computation through its C API, in-process: real-time factor of fmi2DoStep
+//! for the default blade with a 1 ms internal step and 10 ms communication steps, nodal and
+//! modal (10 modes). Used by packaging/bench.
+
+use ffr_blade::fmi::config;
+use ffr_blade::fmi::ffi::*;
+use ffr_blade::fmi::variables::*;
+use std::ffi::CString;
+use std::time::Instant;
+
+fn run(modal: bool, modes: i32) -> f64 {
+    let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
+    let guid = CString::new(config::embedded(None).unwrap().guid).unwrap();
+    let name = CString::new("speed").unwrap();
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
+        fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
+        fmi2EnterInitializationMode(c);
+        let (vm, b) = (VR_MODAL, modal as i32);
+        fmi2SetBoolean(c, &vm, 1, &b);
+        let vn = VR_MODES;
+        fmi2SetInteger(c, &vn, 1, &modes);
+        let vw = VR_HUB_OMEGA + 2;
+        let w = 44.4;
+        fmi2SetReal(c, &vw, 1, &w);
+        fmi2ExitInitializationMode(c);
+        let vr_a: Vec<u32> = (0..10).map(|i| STATION_BASE + STATION_STRIDE * i + OFF_AERO_FORCE + 2).collect();
+        let mut loads = vec![0.0; 10];
+        let outs: Vec<u32> = (0..3).map(|k| VR_ROOT_FORCE + k).chain((0..3).map(|k| VR_TIP_DISP + k)).collect();
+        let mut vals = vec![0.0; 6];
+        let (h, steps) = (0.01, 3000);
+        let t0 = Instant::now();
+        let mut t = 0.0;
+        for k in 0..steps {
+            loads.iter_mut().enumerate().for_each(|(i, l)| *l = 100.0 * i as f64 * (1.0 + 0.2 * (0.1 * k as f64).sin()));
+            fmi2SetReal(c, vr_a.as_ptr(), 10, loads.as_ptr());
+            fmi2DoStep(c, t, h, 0);
+            fmi2GetReal(c, outs.as_ptr(), 6, vals.as_mut_ptr());
+            t += h;
+        }
+        let wall = t0.elapsed().as_secs_f64();
+        fmi2FreeInstance(c);
+        t / wall
+    }
+}
+
+fn main() {
+    println!("FMU computation (fmi2SetReal + fmi2DoStep + fmi2GetReal, 10 ms communication step, 1 ms internal step):");
+    println!("  nodal, 20 elements: {:.0}x faster than real time", run(false, 20));
+    println!("  modal, 10 modes:    {:.0}x faster than real time", run(true, 10));
+    println!("  modal, 20 modes:    {:.0}x faster than real time", run(true, 20));
+}

@@ -1,0 +1,54 @@
+//! Prints the cost of one Campbell point (10 modes) and of one internal time step against the
+//! element count, with the fitted growth exponents (used by packaging/bench).
+
+use ffr_blade::model::dynamics::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
+use ffr_blade::model::modal::modes_at;
+use ffr_blade::model::{steady_rotation, Discretisation, FfrModel, ModelOptions};
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn fit(x: &[f64], y: &[f64]) -> f64 {
+    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
+    let n = lx.len() as f64;
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>() / lx.iter().map(|a| (a - mx).powi(2)).sum::<f64>()
+}
+
+fn main() {
+    let mut blade = ffr_blade::io::default_blade();
+    let speed = blade.rotor.nominal_speed;
+    let counts = [10usize, 20, 40, 80, 160];
+    let (mut tc, mut ts) = (Vec::new(), Vec::new());
+    println!("elements  campbell point (ms)  time step (us)");
+    for &n in &counts {
+        blade.discretisation = Discretisation::Uniform(n);
+        let model = FfrModel::new(&blade, ModelOptions::default());
+        let motion = steady_rotation(&blade.rotor, speed);
+        let reps = (200 / n).max(3);
+        let c = median((0..reps).map(|_| {
+            let t = Instant::now();
+            std::hint::black_box(modes_at(&model, &motion, 10).unwrap());
+            t.elapsed().as_secs_f64() * 1e3
+        }).collect());
+        let opts = DynamicsOptions { rho_inf: 0.8, h_max: 1e-3, form: Form::Nodal, initial: InitialState::Steady, model: ModelOptions::default() };
+        let mut sim = Simulator::new(&blade, opts).unwrap();
+        let inputs = Inputs::new(sim.aero.station_count(), motion);
+        sim.initialize(0.0, &inputs).unwrap();
+        sim.step(&inputs, 0.01).unwrap();
+        let s = median((0..7).map(|_| {
+            let t = Instant::now();
+            sim.step(&inputs, 0.2).unwrap(); // 200 internal steps
+            t.elapsed().as_secs_f64() * 1e6 / 200.0
+        }).collect());
+        println!("{n:8}  {c:19.3}  {s:14.3}");
+        tc.push(c);
+        ts.push(s);
+    }
+    let x: Vec<f64> = counts.iter().map(|&n| n as f64).collect();
+    println!("fitted growth exponent: campbell point {:.2}, time step {:.2}", fit(&x, &tc), fit(&x, &ts));
+}
