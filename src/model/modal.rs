@@ -163,7 +163,7 @@ pub fn mac(m: &Mat<f64>, a: &[c64], b: &[c64]) -> f64 {
 /// modes are wanted. With the quasi-static correction for the truncated modes this changes
 /// the wanted frequencies by < 1e-5 (checked against the full basis in tests/modal_basis.rs).
 pub fn default_basis(n: usize, count: usize) -> usize {
-    n.min((2 * count + 12).max(30))
+    n.min((count + 12).max(20))
 }
 
 /// The `count` lowest modes of the blade linearised around the steady hub motion (ω̇ = 0).
@@ -188,23 +188,35 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
     }
     let pb = phi.subcols(0, nb);
     let chat = pb.transpose() * &c * pb;
+    let (c_rt, c_tr) = if nb < n {
+        let pt = phi.subcols(nb, n - nb);
+        (pb.transpose() * &c * pt, pt.transpose() * &c * pb)
+    } else {
+        (Mat::zeros(nb, 0), Mat::zeros(0, nb))
+    };
+    let undamped = matches!(model.damping, DampingMatrix::None);
+    gyroscopic_stage(model, &lam, phi.subcols(0, nb), &chat, &c_rt, &c_tr, undamped, count)
+}
+
+/// The gyroscopic/damped stage on a basis of undamped modes: `lam` all eigenvalues of the
+/// basis (retained R = the first nb, truncated T = the rest), `phi_r` the retained shapes
+/// (n × nb), Ĉ blocks in that basis. Returns the `count` lowest modes.
+#[allow(clippy::too_many_arguments)]
+fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, chat: &Mat<f64>, c_rt: &Mat<f64>, c_tr: &Mat<f64>, undamped: bool, count: usize) -> Result<Vec<Mode>, ModalError> {
+    let n = phi.nrows();
+    let nb = phi.ncols();
     // Quasi-static correction for the truncated modes T: they follow the retained ones as
     // η_T ≈ −s Λ_T⁻¹ Ĉ_TR η_R, which adds the mass ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR to the retained
     // equations: s² (I + ΔM) η + s Ĉ η + Λ η = 0.
     let mut mr = Mat::<f64>::identity(nb, nb);
-    if nb < n {
-        let pt = phi.subcols(nb, n - nb);
-        let c_rt = pb.transpose() * &c * pt;
-        let c_tr = pt.transpose() * &c * pb;
-        for t in 0..n - nb {
-            let l = lam[nb + t];
-            if l > 0.0 {
-                for i in 0..nb {
-                    let a = c_rt[(i, t)] / l;
-                    if a != 0.0 {
-                        for k in 0..nb {
-                            mr[(i, k)] -= a * c_tr[(t, k)];
-                        }
+    for t in 0..c_rt.ncols() {
+        let l = lam[nb + t];
+        if l > 0.0 {
+            for i in 0..nb {
+                let a = c_rt[(i, t)] / l;
+                if a != 0.0 {
+                    for k in 0..nb {
+                        mr[(i, k)] -= a * c_tr[(t, k)];
                     }
                 }
             }
@@ -224,8 +236,8 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
                 raw.push((c64::new((-lam[i]).sqrt(), 0.0), (-lam[i]).sqrt(), -1.0, eta));
             }
         }
-    } else if matches!(model.damping, DampingMatrix::None) && lam[..nb].iter().all(|l| *l > 1e-12 * scale * scale) {
-        raw = conservative_gyroscopic(&lam[..nb], &chat, &mr)?;
+    } else if undamped && lam[..nb].iter().all(|l| *l > 1e-12 * scale * scale) {
+        raw = conservative_gyroscopic(&lam[..nb], chat, &mr)?;
     } else {
         // Balanced state u = d η, v = η̇ with dᵢ = sqrt|λᵢ| (all entries of the order of the
         // frequencies, which the QR iteration needs far fewer sweeps for):
