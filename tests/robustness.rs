@@ -10,7 +10,7 @@ fn callbacks() -> fmi2CallbackFunctions {
     fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() }
 }
 
-struct Fmu(fmi2Component, Box<fmi2CallbackFunctions>);
+struct Fmu(fmi2Component, #[allow(dead_code)] Box<fmi2CallbackFunctions>);
 unsafe impl Send for Fmu {}
 impl Drop for Fmu {
     fn drop(&mut self) {

@@ -1,0 +1,94 @@
+"""Prints one table of measured ratios (run through packaging/bench)."""
+import contextlib
+import io
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DECK = os.path.join(ROOT, "tests", "fixtures", "bmodes", "03_rotating_uniform_blade", "rotating_blade.bmi")
+CLI = os.path.join(ROOT, "target", "release", "ffr-blade")
+REPS = int(os.environ.get("BENCH_REPS", "7"))
+PYBMODES = r'''
+import sys, numpy as np
+from pybmodes.campbell import campbell_sweep
+deck, top, n, modes, out = sys.argv[1], float(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+rpm = np.linspace(0.0, top, n)
+res = campbell_sweep(deck, rpm, n_blade_modes=modes, n_tower_modes=0, track_by_mac=False)
+with open(out, "w") as f:
+    f.write("rpm,mode,frequency_hz\n")
+    for i, r in enumerate(res.omega_rpm):
+        for k in range(res.frequencies.shape[1]):
+            f.write("%r,%d,%r\n" % (float(r), k + 1, float(res.frequencies[i, k])))
+'''
+
+
+def timed(cmd, env=None):
+    walls = []
+    for _ in range(REPS):
+        t = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True, env=env)
+        walls.append(time.perf_counter() - t)
+    return min(walls), statistics.median(walls), max(walls)
+
+
+def read(path, col):
+    rows = {}
+    with open(path) as f:
+        head = f.readline().strip().split(",")
+        ir, ifr = head.index("rpm"), head.index(col)
+        for line in f:
+            p = line.strip().split(",")
+            rows.setdefault(round(float(p[ir]), 4), []).append(float(p[ifr]))
+    return {k: sorted(v) for k, v in rows.items()}
+
+
+def main():
+    tmp = tempfile.mkdtemp()
+    top, n, modes = 114.59156, 13, 10  # 0..12 rad/s, the Wright table's range
+    ours_csv, py_csv, script = os.path.join(tmp, "ours.csv"), os.path.join(tmp, "py.csv"), os.path.join(tmp, "pybm.py")
+    open(script, "w").write(PYBMODES)
+    env1 = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    ours = timed([CLI, "campbell", DECK, "--rpm", "0:%r:%d" % (top, n), "--modes", str(modes), "--csv", ours_csv])
+    py = timed([sys.executable, script, DECK, repr(top), str(n), str(modes), py_csv], env=env1)
+    a, b = read(ours_csv, "frequency_hz"), read(py_csv, "frequency_hz")
+    worst = 0.0
+    for rpm in a:
+        key = min(b, key=lambda k: abs(k - rpm))
+        for x, y in zip(a[rpm][:6], b[key][:6]):
+            worst = max(worst, abs(x - y) / y)
+    print("machine: %d cores; %d repetitions, wall time of the whole process (min / median / max)" % (os.cpu_count(), REPS))
+    print()
+    print("| measurement | ffr-blade | peer | ratio (median) |")
+    print("|---|---|---|---|")
+    print("| Campbell, Wright deck, 13 speeds x 10 modes, 20 elements | %.1f / %.1f / %.1f ms | pyBModes %.0f / %.0f / %.0f ms | %.1fx faster |" % (
+        1e3 * ours[0], 1e3 * ours[1], 1e3 * ours[2], 1e3 * py[0], 1e3 * py[1], 1e3 * py[2], py[1] / ours[1]))
+    print("| first 6 frequencies, every speed, same deck and mesh | max difference %.2e relative to pyBModes (ours includes Coriolis coupling and rotary inertia, pyBModes neither) | | |" % worst)
+    # the FMU under fmpy: wall time per simulated second
+    import fmpy
+    fmu = os.path.join(ROOT, "target", "fmu", "ffr_blade.fmu")
+    for label, sv in (("nodal, 20 elements", {}), ("modal, 10 modes", {"solver.modal": True, "solver.modes": 10})):
+        t = np.array([0.0, 2.0])
+        u = np.array([(x, 44.4) for x in t], dtype=[("time", float), ("hub.omega[3]", float)])
+        walls = []
+        for _ in range(3):
+            t0 = time.perf_counter()
+            with contextlib.redirect_stdout(io.StringIO()):  # fmpy warns about inputs left at 0
+                fmpy.simulate_fmu(fmu, stop_time=2.0, output_interval=0.01, input=u, start_values=sv, output=["root.force[1]", "tip.disp[3]"])
+            walls.append(time.perf_counter() - t0)
+        w = statistics.median(walls) / 2.0
+        print("| FMU under fmpy, %s, 10 ms communication step | %.3f s wall per simulated s | | %.0fx faster than real time |" % (label, w, 1 / w))
+    out = subprocess.run([os.path.join(ROOT, "target", "release", "examples", "fmu_speed")], capture_output=True, text=True, check=True).stdout
+    for line in out.strip().splitlines()[1:]:
+        print("| FMU's own computation (C API in-process): %s | | | |" % line.strip())
+    print()
+    print(subprocess.run([os.path.join(ROOT, "target", "release", "examples", "scaling")], capture_output=True, text=True, check=True).stdout)
+
+
+if __name__ == "__main__":
+    main()
