@@ -28,58 +28,50 @@ pub fn default_binary() -> Option<PathBuf> {
 
 /// Writes the FMU; returns its GUID.
 pub fn package(spec: &PackageSpec) -> Result<String, String> {
-    // files that go to resources/ (name, bytes)
+    // files that go to resources/ (name, bytes) and the fmu.toml naming them
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
-    let (cfg, fmu) = match spec.blade {
-        None => {
-            let cfg = config::config_text(None, None, spec.stations);
-            (cfg, None)
+    let mut section = None;
+    if let Some(p) = spec.blade {
+        let name = p.file_name().and_then(|n| n.to_str()).ok_or_else(|| format!("{}: not a file name", p.display()))?.to_string();
+        let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+        if name.to_ascii_lowercase().ends_with(".bmi") {
+            // the section file is the deck's only quoted value (`sec_props_file`)
+            let text = String::from_utf8_lossy(&bytes).to_string();
+            let sec = text
+                .lines()
+                .find_map(|l| {
+                    let t = l.trim_start();
+                    let q = t.chars().next().filter(|c| *c == '\'' || *c == '"')?;
+                    t[1..].split(q).next().map(|s| s.to_string())
+                })
+                .ok_or_else(|| format!("{}: no section file named", p.display()))?;
+            let sp = p.parent().unwrap_or(Path::new(".")).join(&sec);
+            let sb = std::fs::read(&sp).map_err(|e| format!("cannot read {}: {e}", sp.display()))?;
+            let sec_name = Path::new(&sec).file_name().and_then(|n| n.to_str()).unwrap_or("sections.dat").to_string();
+            files.push((sec_name.clone(), sb));
+            section = Some(sec_name);
         }
-        Some(p) => {
-            let name = p.file_name().and_then(|n| n.to_str()).ok_or_else(|| format!("{}: not a file name", p.display()))?.to_string();
-            let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
-            files.push((name.clone(), bytes));
-            let mut section = None;
-            if name.to_ascii_lowercase().ends_with(".bmi") {
-                // the section file is named inside the deck; load the deck to find and check it
-                let blade = crate::io::load_blade(p).map_err(|e| e.to_string())?;
-                drop(blade);
-                let text = String::from_utf8_lossy(&files[0].1).to_string();
-                let sec = text
-                    .lines()
-                    .find_map(|l| {
-                        let t = l.trim_start();
-                        let q = t.chars().next()?;
-                        if q == '\'' || q == '"' {
-                            t[1..].split(q).next().map(|s| s.to_string())
-                        } else {
-                            None
-                        }
-                    })
-                    .ok_or_else(|| format!("{}: no section file named", p.display()))?;
-                let sp = p.parent().unwrap_or(Path::new(".")).join(&sec);
-                let sb = std::fs::read(&sp).map_err(|e| format!("cannot read {}: {e}", sp.display()))?;
-                let sec_name = Path::new(&sec).file_name().and_then(|n| n.to_str()).unwrap_or("sections.dat").to_string();
-                files.push((sec_name.clone(), sb));
-                section = Some(sec_name);
+        files.insert(0, (name, bytes));
+    }
+    // the embedded blade with its own station layout needs no resources at all
+    let embedded_default = spec.blade.is_none() && spec.stations.is_none();
+    let cfg = config::config_text(spec.blade.map(|_| files[0].0.as_str()), section.as_deref(), spec.stations);
+    // load through exactly the path the binary will take (which also validates the blade)
+    let loaded = if embedded_default {
+        config::embedded(None)?
+    } else {
+        let tmp = std::env::temp_dir().join(format!("ffr-blade-package-{}-{}", std::process::id(), std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0)));
+        std::fs::create_dir_all(&tmp).map_err(|e| e.to_string())?;
+        let r = (|| {
+            std::fs::write(tmp.join(CONFIG_FILE), &cfg).map_err(|e| e.to_string())?;
+            for (n, b) in &files {
+                std::fs::write(tmp.join(n), b).map_err(|e| e.to_string())?;
             }
-            let cfg = config::config_text(Some(&name), section.as_deref(), spec.stations);
-            (cfg, Some(()))
-        }
+            config::load(Some(&tmp))
+        })();
+        let _ = std::fs::remove_dir_all(&tmp);
+        r?
     };
-    // load through exactly the path the binary will take
-    let tmp = std::env::temp_dir().join(format!("ffr-blade-package-{}-{}", std::process::id(), std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0)));
-    std::fs::create_dir_all(&tmp).map_err(|e| e.to_string())?;
-    let result = (|| {
-        std::fs::write(tmp.join(CONFIG_FILE), &cfg).map_err(|e| e.to_string())?;
-        for (n, b) in &files {
-            std::fs::write(tmp.join(n), b).map_err(|e| e.to_string())?;
-        }
-        let loaded = if fmu.is_none() && spec.stations.is_none() { config::embedded(None)? } else { config::load(Some(&tmp))? };
-        Ok::<_, String>(loaded)
-    })();
-    let _ = std::fs::remove_dir_all(&tmp);
-    let loaded = result?;
     let blade = &loaded.blade;
     let ns = blade.aero.stations.len();
     let s: Vec<f64> = blade.aero.stations.iter().map(|x| x.s).collect();
@@ -99,12 +91,10 @@ pub fn package(spec: &PackageSpec) -> Result<String, String> {
     };
     add("modelDescription.xml", md.as_bytes())?;
     add(&format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &so)?;
-    // without a blade file the embedded blade runs; fmu.toml records the station count
-    let cfg_written = if spec.blade.is_none() && spec.stations.is_none() { config::config_text(None, None, None) } else { cfg.clone() };
-    if spec.blade.is_some() || spec.stations.is_some() {
-        add(&format!("resources/{CONFIG_FILE}"), cfg_written.as_bytes())?;
-    } else {
+    if embedded_default {
         add("resources/README.txt", b"This FMU runs the blade embedded in its binary (ffr-blade's default blade).\n")?;
+    } else {
+        add(&format!("resources/{CONFIG_FILE}"), cfg.as_bytes())?;
     }
     for (n, b) in &files {
         add(&format!("resources/{n}"), b)?;

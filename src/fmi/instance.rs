@@ -395,9 +395,9 @@ impl Instance {
                     }
                 }
                 Slot::Modes => {
-                    let n = 6 * self.fmu.blade_dofs_hint();
-                    if *v < 1 || *v as usize > n {
-                        return Err(Failure::error(format!("fmi2SetInteger: solver.modes = {v} must be between 1 and {n}")));
+                    // the upper bound (the model's DOF count) is checked when the model is built
+                    if *v < 1 {
+                        return Err(Failure::error(format!("fmi2SetInteger: solver.modes = {v} must be at least 1")));
                     }
                     self.params.modes = *v as usize;
                 }
@@ -493,15 +493,5 @@ impl Instance {
     /// Coordinates of the current simulator, if any.
     pub fn sim_state(&self) -> Option<(&[f64], &[f64], &[f64])> {
         self.sim.as_ref().filter(|_| self.sim_initialised).map(|s| s.state())
-    }
-}
-
-impl FmuBlade {
-    /// Free nodes × … upper bound for the mode count (elements + 1 nodes).
-    pub fn blade_dofs_hint(&self) -> usize {
-        match &self.blade.discretisation {
-            crate::model::Discretisation::Uniform(n) => n + 1,
-            crate::model::Discretisation::Boundaries(b) => b.len(),
-        }
     }
 }

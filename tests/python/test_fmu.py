@@ -208,3 +208,18 @@ def test_resource_path_with_spaces_and_percent(uniform_fmu, tmp_path):
     assert s.getReal([vrs(md)["aero[8].s"]])[0] == pytest.approx(L * 7.5 / 8)
     s.terminate()
     s.freeInstance()
+
+
+def test_a_bmodes_deck_packages_and_runs(tmp_path):
+    deck = os.path.join(ROOT, "tests", "fixtures", "bmodes", "03_rotating_uniform_blade", "rotating_blade.bmi")
+    f = package(tmp_path, deck, stations=6)
+    assert validate_fmu(f) == []
+    names = zipfile.ZipFile(f).namelist()
+    assert "resources/rotating_blade.bmi" in names and "resources/rotating_blade_sec_props.dat" in names
+    md = fmpy.read_model_description(f)
+    t = np.array([0.0, 1.0])
+    u = inputs(md, t)
+    u["hub.omega[3]"] = 6.0
+    r = fmpy.simulate_fmu(f, stop_time=0.05, step_size=0.005, input=u, output=["root.force[1]"])
+    # Ω² m L² / 2 for the Wright blade (hub radius 0): 36 · 100 · 31.623² / 2
+    assert r["root.force[1]"][-1] == pytest.approx(36 * 100 * 31.623 ** 2 / 2, rel=5e-3)
