@@ -8,6 +8,7 @@
 
 pub mod cli;
 pub mod fmi;
+pub mod fuzzing;
 pub mod io;
 pub mod model;
 pub mod package;
