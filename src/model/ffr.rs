@@ -67,6 +67,8 @@ struct MassSample {
     weight: f64,
     mp: MassPoint,
     shape: Mat6x12,
+    /// A concentrated mass (not a Gauss point of the distributed mass).
+    concentrated: bool,
 }
 
 /// Damping matrix of the flexible DOFs.
@@ -191,7 +193,7 @@ impl FfrModel {
                     + sec.m_xieta * (e2 * e3.transpose() + e3 * e2.transpose());
                 let mp = MassPoint { r: el.point(sig), m: sec.mass, c, j };
                 let shape = element::shape_global(&element::shape_local(sig, el.length), &el.frame0);
-                samples.push(MassSample { element: e, s, weight: w * el.length, mp, shape });
+                samples.push(MassSample { element: e, s, weight: w * el.length, mp, shape, concentrated: false });
             }
         }
         for pm in &blade.point_masses {
@@ -204,7 +206,7 @@ impl FfrModel {
             let j_cm = 0.5 * inertia.trace() * Matrix3::identity() - inertia;
             let mp = MassPoint { r: el.point(sig), m: pm.mass, c: o, j: pm.mass * o * o.transpose() + j_cm };
             let shape = element::shape_global(&element::shape_local(sig, el.length), &el.frame0);
-            samples.push(MassSample { element: e, s: pm.s, weight: 1.0, mp, shape });
+            samples.push(MassSample { element: e, s: pm.s, weight: 1.0, mp, shape, concentrated: true });
         }
         // node data for mode classification
         let ne = mesh.elements.len();
@@ -324,8 +326,9 @@ impl FfrModel {
         }
     }
 
-    /// Resultant body force of basis field `f` on everything outboard of arc length s, with
-    /// the sample at index `own` (an element) integrated only over [σ, 1].
+    /// Resultant body force of basis field `f` on everything outboard of local coordinate σ
+    /// of element e: the elements beyond it (`suffix`), its own mass over [σ, 1] and the
+    /// concentrated masses in between.
     fn outboard_force(&self, f: &Field, e: usize, sigma: f64, suffix: &[Vector3<f64>], pm_forces: &[(f64, Vector3<f64>)]) -> Vector3<f64> {
         let el = &self.mesh.elements[e];
         let mut force = suffix[e + 1];
@@ -357,7 +360,7 @@ impl FfrModel {
             let mut pm_forces = Vec::new();
             for smp in &self.samples {
                 let bf = smp.weight * smp.mp.body_force(&f);
-                if smp.weight == 1.0 && !self.is_gauss(smp) {
+                if smp.concentrated {
                     pm_forces.push((smp.s, bf));
                 } else {
                     per_el[smp.element] += bf;
@@ -367,7 +370,7 @@ impl FfrModel {
             let mut suffix = vec![Vector3::zeros(); ne + 1];
             for e in (0..ne).rev() {
                 let el = &self.mesh.elements[e];
-                let pm: Vector3<f64> = pm_forces.iter().filter(|(s, _)| *s > el.s[0] && *s <= el.s[1] || (e == 0 && *s == 0.0 && false)).map(|(_, v)| *v).sum();
+                let pm: Vector3<f64> = pm_forces.iter().filter(|(s, _)| *s > el.s[0] && *s <= el.s[1]).map(|(_, v)| *v).sum();
                 suffix[e] = suffix[e + 1] + per_el[e] + pm;
             }
             for e in 0..ne {
@@ -389,11 +392,6 @@ impl FfrModel {
                 Self::scatter(&mut self.k_geo[k], &map, &kg);
             }
         }
-    }
-
-    fn is_gauss(&self, smp: &MassSample) -> bool {
-        let el = &self.mesh.elements[smp.element];
-        GAUSS.iter().any(|(g, w)| (el.arc(*g) - smp.s).abs() < 1e-14 * self.mesh.length.max(1.0) && (w * el.length - smp.weight).abs() < 1e-14)
     }
 
     /// K = K_s + K_geo + K_in for the motion: the stiffness of the linearised equations.

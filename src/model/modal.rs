@@ -389,9 +389,3 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
     Ok(out)
 }
 
-/// Tip node motion of a mode (translation, rotation) in the root frame.
-pub fn tip_motion(model: &FfrModel, shape: &[c64]) -> ([c64; 3], [c64; 3]) {
-    let k = model.mesh.nodes.len() - 1;
-    let g = |d: usize| model.dof[6 * k + d].map(|i| shape[i]).unwrap_or(c64::new(0.0, 0.0));
-    ([g(0), g(1), g(2)], [g(3), g(4), g(5)])
-}
