@@ -247,3 +247,16 @@ fn bmodes_missing_section_file_names_both_files() {
     let msg = e.to_string();
     assert!(msg.contains("rotating_blade_sec_props.dat") && msg.contains("lonely.bmi"), "{msg}");
 }
+
+#[test]
+fn aero_station_rules() {
+    let with = |body: &str| format!("{GOOD}\n[aero]\n{body}\n");
+    toml_blade::parse(&with("count = 4\noffset = [0.05, 0.0]"), FILE).unwrap();
+    toml_blade::parse(&with("stations = [0.5, 1.5, 3.9]"), FILE).unwrap();
+    check(&err(&with("stations = [0.5, 4.5]")), &["aero.stations", "not on the blade"]);
+    check(&err(&with("stations = [1.5, 0.5]")), &["aero.stations", "strictly increasing"]);
+    check(&err(&with("stations = []")), &["aero.stations", "between 1 and 500"]);
+    check(&err(&with("count = 100000")), &["[aero] count"]);
+    check(&err(&with("count = 3\nstations = [1.0]")), &["exactly one"]);
+    check(&err(&with("count = 3\noffset = [2.0, 0.0]")), &["aero.offset"]);
+}
