@@ -1,6 +1,7 @@
 //! The FMU's own computation through its C API, in-process: real-time factor of fmi2DoStep
 //! for the default blade with a 1 ms internal step and 10 ms communication steps, nodal and
-//! modal (10 modes). Used by packaging/bench.
+//! modal (10 modes). Used by packaging/bench. NO_OUTPUTS=1 skips fmi2GetReal, to separate the
+//! cost of the outputs (root loads by force summation over every mass sample) from the step.
 
 use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
@@ -35,7 +36,7 @@ fn run(modal: bool, modes: i32) -> f64 {
             loads.iter_mut().enumerate().for_each(|(i, l)| *l = 100.0 * i as f64 * (1.0 + 0.2 * (0.1 * k as f64).sin()));
             fmi2SetReal(c, vr_a.as_ptr(), 10, loads.as_ptr());
             fmi2DoStep(c, t, h, 0);
-            fmi2GetReal(c, outs.as_ptr(), 6, vals.as_mut_ptr());
+            if std::env::var_os("NO_OUTPUTS").is_none() { fmi2GetReal(c, outs.as_ptr(), 6, vals.as_mut_ptr()); }
             t += h;
         }
         let wall = t0.elapsed().as_secs_f64();
