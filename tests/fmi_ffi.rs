@@ -267,10 +267,7 @@ fn truncated_corrupt_and_foreign_state_bytes_are_refused() {
         assert_ne!(load(&g, &b), fmi2OK, "flipping byte {i} was accepted");
         refused += 1;
     }
-    // foreign: a state of an FMU with another station count
-    let other = config::embedded(Some(3)).unwrap();
-    let og = CString::new(other.guid).unwrap();
-    let _ = og;
+    // foreign: a well-formed state (valid checksum) carrying another FMU's GUID hash
     let mut foreign = good.clone();
     foreign[12] ^= 1; // GUID hash field, checksum fixed below
     let body = foreign.len() - 8;

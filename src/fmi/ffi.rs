@@ -251,7 +251,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 }
 
 macro_rules! getter {
-    ($fname:ident, $ty:ty, $method:ident, $conv:expr) => {
+    ($fname:ident, $ty:ty, $conv:expr) => {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $ty) -> fmi2Status {
             call(c, stringify!($fname), GET_VALUES, |inst| {
@@ -263,9 +263,9 @@ macro_rules! getter {
     };
 }
 
-getter!(fmi2GetReal, fmi2Real, get_real, |inst: &mut Instance, vrs: &[u32], out: &mut [f64]| inst.get_real(vrs, out));
-getter!(fmi2GetInteger, fmi2Integer, get_integer, |inst: &mut Instance, vrs: &[u32], out: &mut [i32]| inst.get_integer(vrs, out));
-getter!(fmi2GetBoolean, fmi2Boolean, get_boolean, |inst: &mut Instance, vrs: &[u32], out: &mut [c_int]| {
+getter!(fmi2GetReal, fmi2Real, |inst: &mut Instance, vrs: &[u32], out: &mut [f64]| inst.get_real(vrs, out));
+getter!(fmi2GetInteger, fmi2Integer, |inst: &mut Instance, vrs: &[u32], out: &mut [i32]| inst.get_integer(vrs, out));
+getter!(fmi2GetBoolean, fmi2Boolean, |inst: &mut Instance, vrs: &[u32], out: &mut [c_int]| {
     let mut b = vec![false; vrs.len()];
     inst.get_boolean(vrs, &mut b)?;
     for (o, v) in out.iter_mut().zip(b) {

@@ -78,7 +78,7 @@ impl AeroModel {
             let mut cuts = vec![el.s[0]];
             cuts.extend(layout.stations.iter().map(|x| x.s).filter(|&s| s > el.s[0] && s < el.s[1]));
             cuts.push(el.s[1]);
-            let map = model.element_map(e);
+            let map = model.map(e);
             for w in cuts.windows(2) {
                 for (g, gw) in GAUSS {
                     let s = w[0] + g * (w[1] - w[0]);
@@ -129,7 +129,7 @@ impl AeroModel {
                 let mut bm = SMatrix::<f64, 3, 6>::zeros();
                 bm.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
                 bm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-tilde(&u)));
-                StationRows { map: model.element_map(e), disp: bm * shape, rot: shape.fixed_view::<3, 12>(3, 0).into_owned() }
+                StationRows { map: model.map(e), disp: bm * shape, rot: shape.fixed_view::<3, 12>(3, 0).into_owned() }
             })
             .collect();
         AeroModel { layout: layout.clone(), n, b, points, rows }

@@ -229,12 +229,7 @@ impl FfrModel {
     }
 
     /// Element DOF → free index.
-    pub fn element_map(&self, e: usize) -> [Option<usize>; 12] {
-        self.map(e)
-    }
-
-    /// Element DOF → free index.
-    fn map(&self, e: usize) -> [Option<usize>; 12] {
+    pub fn map(&self, e: usize) -> [Option<usize>; 12] {
         let el = &self.mesh.elements[e];
         let mut m = [None; 12];
         for a in 0..2 {
