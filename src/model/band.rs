@@ -6,6 +6,21 @@
 
 use faer::Mat;
 
+/// Dot product with four independent partial sums: the compiler can vectorise it, which it
+/// may not do for a single running sum (floating-point addition is not associative).
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Band {
     n: usize,
@@ -75,7 +90,44 @@ impl Band {
             let lo = i.saturating_sub(self.kd);
             let hi = (i + self.kd).min(n - 1);
             let row = &self.data[i * w + (lo + self.kd - i)..i * w + (hi + self.kd - i) + 1];
-            *yi = row.iter().zip(&x[lo..=hi]).map(|(a, b)| a * b).sum();
+            *yi = dot(row, &x[lo..=hi]);
+        }
+    }
+    /// Y = self · X for p vectors stored row by row (see [`BandLu::solve_rows`]); with
+    /// `transposed`, Y = selfᵀ · X.
+    pub fn mul_rows(&self, x: &[f64], y: &mut [f64], p: usize, transposed: bool) {
+        let w = 2 * self.kd + 1;
+        let n = self.n;
+        y[..n * p].iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..n {
+            let lo = i.saturating_sub(self.kd);
+            let hi = (i + self.kd).min(n - 1);
+            for j in lo..=hi {
+                let a = self.data[i * w + (j + self.kd - i)];
+                if a == 0.0 {
+                    continue;
+                }
+                // (i, j) entry: y_i += a x_j, or transposed y_j += a x_i
+                let (dst, src) = if transposed { (j, i) } else { (i, j) };
+                for c in 0..p {
+                    y[dst * p + c] += a * x[src * p + c];
+                }
+            }
+        }
+    }
+    /// y = selfᵀ · x.
+    pub fn mul_vec_transposed(&self, x: &[f64], y: &mut [f64]) {
+        let w = 2 * self.kd + 1;
+        let n = self.n;
+        y[..n].iter_mut().for_each(|v| *v = 0.0);
+        for (i, &xi) in x.iter().enumerate().take(n) {
+            if xi == 0.0 {
+                continue;
+            }
+            let lo = i.saturating_sub(self.kd);
+            let hi = (i + self.kd).min(n - 1);
+            let row = &self.data[i * w + (lo + self.kd - i)..i * w + (hi + self.kd - i) + 1];
+            y[lo..=hi].iter_mut().zip(row).for_each(|(yj, a)| *yj += a * xi);
         }
     }
     pub fn to_dense(&self) -> Mat<f64> {
@@ -105,6 +157,8 @@ impl Band {
 #[derive(Clone, Debug)]
 pub struct BandLu {
     lu: Band,
+    /// 1 / pivot (back substitution multiplies instead of dividing)
+    inv_pivot: Vec<f64>,
 }
 
 /// A pivot of the band LU was (nearly) zero: the iteration matrix is singular.
@@ -118,7 +172,7 @@ pub struct SingularPivot {
 impl BandLu {
     /// Storage for an n × n factorisation with half bandwidth kd.
     pub fn new(n: usize, kd: usize) -> BandLu {
-        BandLu { lu: Band::zeros(n, kd) }
+        BandLu { lu: Band::zeros(n, kd), inv_pivot: vec![0.0; n] }
     }
     /// Factorises `a` into this storage (no allocation).
     pub fn factor(&mut self, a: &Band) -> Result<(), SingularPivot> {
@@ -135,10 +189,11 @@ impl BandLu {
             if !(piv.abs() > 1e-13 * scale) || !piv.is_finite() {
                 return Err(SingularPivot { index: k, value: piv });
             }
+            self.inv_pivot[k] = 1.0 / piv;
             let hi = (k + kd).min(n - 1);
             for i in k + 1..=hi {
                 let ik = i * w + (k + kd - i);
-                let l = self.lu.data[ik] / piv;
+                let l = self.lu.data[ik] * self.inv_pivot[k];
                 self.lu.data[ik] = l;
                 if l != 0.0 {
                     for j in k + 1..=hi {
@@ -150,6 +205,42 @@ impl BandLu {
         }
         Ok(())
     }
+    /// Solves A X = B in place for p right-hand sides stored row by row (x[i·p + c] is row i
+    /// of column c): the inner loops run over the columns, so they vectorise and the
+    /// substitution's dependency chain is shared by all of them.
+    pub fn solve_rows(&self, x: &mut [f64], p: usize) {
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let d = &self.lu.data;
+        for i in 0..n {
+            let lo = i.saturating_sub(kd);
+            for j in lo..i {
+                let l = d[i * w + (j + kd - i)];
+                if l != 0.0 {
+                    let (head, tail) = x.split_at_mut(i * p);
+                    tail[..p].iter_mut().zip(&head[j * p..j * p + p]).for_each(|(a, b)| *a -= l * b);
+                }
+            }
+        }
+        for i in (0..n).rev() {
+            let hi = (i + kd).min(n - 1);
+            for j in i + 1..=hi {
+                let u = d[i * w + (j + kd - i)];
+                if u != 0.0 {
+                    let (head, tail) = x.split_at_mut(j * p);
+                    head[i * p..i * p + p].iter_mut().zip(&tail[..p]).for_each(|(a, b)| *a -= u * b);
+                }
+            }
+            let r = self.inv_pivot[i];
+            x[i * p..i * p + p].iter_mut().for_each(|a| *a *= r);
+        }
+    }
+    /// Number of negative pivots. For a symmetric matrix this LU is LDLᵀ with D the pivots,
+    /// so by Sylvester's law of inertia this is the number of negative eigenvalues.
+    pub fn negative_pivots(&self) -> usize {
+        let w = 2 * self.lu.kd + 1;
+        (0..self.lu.n).filter(|&k| self.lu.data[k * w + self.lu.kd] < 0.0).count()
+    }
     /// Solves A x = b in place.
     pub fn solve(&self, x: &mut [f64]) {
         let (n, kd) = (self.lu.n, self.lu.kd);
@@ -158,14 +249,12 @@ impl BandLu {
         for i in 0..n {
             let lo = i.saturating_sub(kd);
             let row = &d[i * w + (lo + kd - i)..i * w + kd];
-            let acc: f64 = row.iter().zip(&x[lo..i]).map(|(a, b)| a * b).sum();
-            x[i] -= acc;
+            x[i] -= dot(row, &x[lo..i]);
         }
         for i in (0..n).rev() {
             let hi = (i + kd).min(n - 1);
             let row = &d[i * w + kd + 1..i * w + kd + 1 + (hi - i)];
-            let acc: f64 = row.iter().zip(&x[i + 1..=hi]).map(|(a, b)| a * b).sum();
-            x[i] = (x[i] - acc) / d[i * w + kd];
+            x[i] = (x[i] - dot(row, &x[i + 1..=hi])) * self.inv_pivot[i];
         }
     }
 }

@@ -8,7 +8,7 @@
 
 use super::blade::Rotor;
 use super::ffr::{steady_rotation, FfrModel};
-use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind};
+use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind, Weighted};
 use std::collections::BTreeMap;
 
 /// One point of a Campbell line.
@@ -75,7 +75,6 @@ fn relabel(lines: &mut [Line], si: usize) {
 
 /// Campbell diagram of `count` lines over `speeds` (rad/s).
 pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -> Result<Campbell, ModalError> {
-    let mass = model.mass.to_dense();
     let extra = (count / 2).clamp(3, 4);
     // the speeds are independent: solve them on all cores, then track sequentially
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(speeds.len().max(1));
@@ -100,7 +99,7 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
         });
     }
     let mut lines: Vec<Line> = Vec::new();
-    let mut last: Vec<Vec<faer::c64>> = Vec::new();
+    let mut last: Vec<Weighted> = Vec::new();
     for (si, res) in all.into_iter().enumerate() {
         let cand = res.unwrap_or(Err(ModalError::NoConvergence))?;
         if si == 0 {
@@ -111,15 +110,16 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
                     kind: m.kind,
                     points: vec![point(m, 1.0)],
                 });
-                last.push(m.shape.clone());
+                last.push(Weighted::new(&model.mass, &m.shape));
             }
             relabel(&mut lines, 0);
             continue;
         }
+        let weighted: Vec<Weighted> = cand.iter().map(|c| Weighted::new(&model.mass, &c.shape)).collect();
         let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
         for (li, prev) in last.iter().enumerate() {
-            for (ci, c) in cand.iter().enumerate() {
-                pairs.push((mac(&mass, prev, &c.shape), li, ci));
+            for (ci, c) in weighted.iter().enumerate() {
+                pairs.push((mac(prev, c), li, ci));
             }
         }
         pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -133,7 +133,7 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
             cand_used[ci] = true;
             let m = &cand[ci];
             lines[li].points.push(point(m, v));
-            last[li] = m.shape.clone();
+            last[li] = weighted[ci].clone();
         }
         relabel(&mut lines, si);
     }

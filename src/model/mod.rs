@@ -9,6 +9,7 @@ pub mod band;
 pub mod blade;
 pub mod campbell;
 pub mod element;
+pub mod lanczos;
 pub mod ffr;
 pub mod mesh;
 pub mod dense;

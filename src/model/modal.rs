@@ -133,29 +133,36 @@ pub fn fractions(model: &FfrModel, shape: &[c64]) -> Fractions {
     Fractions { flap: f[0] / s, lag: f[1] / s, torsion: f[2] / s, axial: f[3] / s }
 }
 
-/// M-weighted modal assurance criterion of two complex shapes.
-pub fn mac(m: &Mat<f64>, a: &[c64], b: &[c64]) -> f64 {
-    let n = a.len();
-    let inner = |x: &[c64], y: &[c64]| {
-        let mut acc = c64::new(0.0, 0.0);
-        for i in 0..n {
-            let lo = i.saturating_sub(super::ffr::KD);
-            let hi = (i + super::ffr::KD + 1).min(n);
-            let mut row = c64::new(0.0, 0.0);
-            for j in lo..hi {
-                row += y[j] * m[(i, j)];
-            }
-            acc += x[i].conj() * row;
-        }
-        acc
-    };
-    let ab = inner(a, b).norm_sqr();
-    let aa = inner(a, a).re;
-    let bb = inner(b, b).re;
-    if aa <= 0.0 || bb <= 0.0 {
+/// A complex shape with its mass-weighted copy M·shape, for cheap MAC evaluations.
+#[derive(Clone, Debug)]
+pub struct Weighted {
+    pub shape: Vec<c64>,
+    pub m_shape: Vec<c64>,
+    /// shapeᴴ M shape
+    pub norm: f64,
+}
+
+impl Weighted {
+    pub fn new(m: &super::band::Band, shape: &[c64]) -> Weighted {
+        let n = shape.len();
+        let re: Vec<f64> = shape.iter().map(|z| z.re).collect();
+        let im: Vec<f64> = shape.iter().map(|z| z.im).collect();
+        let (mut mre, mut mim) = (vec![0.0; n], vec![0.0; n]);
+        m.mul_vec(&re, &mut mre);
+        m.mul_vec(&im, &mut mim);
+        let m_shape: Vec<c64> = mre.iter().zip(&mim).map(|(a, b)| c64::new(*a, *b)).collect();
+        let norm = shape.iter().zip(&m_shape).map(|(x, y)| (x.conj() * y).re).sum();
+        Weighted { shape: shape.to_vec(), m_shape, norm }
+    }
+}
+
+/// M-weighted modal assurance criterion |aᴴ M b|² / (aᴴ M a · bᴴ M b) of two shapes.
+pub fn mac(a: &Weighted, b: &Weighted) -> f64 {
+    let ab: c64 = a.shape.iter().zip(&b.m_shape).map(|(x, y)| x.conj() * y).sum();
+    if a.norm <= 0.0 || b.norm <= 0.0 {
         0.0
     } else {
-        ab / (aa * bb)
+        ab.norm_sqr() / (a.norm * b.norm)
     }
 }
 
@@ -173,14 +180,31 @@ pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Ve
 
 /// As [`modes_at`] with an explicit basis size `basis` (clamped to 1..=n); `basis = n` solves
 /// the full state-space problem.
+///
+/// The basis comes from the band Lanczos solver where it can vouch for its answer
+/// ([`super::lanczos`]), otherwise from the dense solver; both give the same modes to
+/// round-off (tests/modal_basis.rs compares them).
 pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basis: usize) -> Result<Vec<Mode>, ModalError> {
     let n = model.n;
-    let k = model.stiffness(motion).to_dense();
-    let m = model.mass.to_dense();
-    let ks = Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
-    let (lam, phi) = symmetric_eigen(&ks, &m)?;
+    if n == 0 {
+        return Err(ModalError::Empty);
+    }
     let nb = basis.clamp(1, n);
-    let mut c = model.gyroscopic(&motion.omega).to_dense();
+    let k = model.stiffness(motion);
+    let mut ks = k.clone();
+    ks.scale(0.5);
+    ks.axpy_transposed(0.5, &k);
+    let g = model.gyroscopic(&motion.omega);
+    let undamped = matches!(model.damping, DampingMatrix::None);
+    if 3 * nb <= n {
+        if let Some(low) = super::lanczos::lowest_modes(&ks, &model.mass, nb) {
+            let (chat, mr) = banded_coupling(model, &g, &low);
+            return gyroscopic_stage(model, &low.lam, low.phi.as_ref(), &chat, &mr, undamped, count);
+        }
+    }
+    let m = model.mass.to_dense();
+    let (lam, phi) = symmetric_eigen(&ks.to_dense(), &m)?;
+    let mut c = g.to_dense();
     match &model.damping {
         DampingMatrix::None => {}
         DampingMatrix::Band(d) => c += d.to_dense(),
@@ -188,40 +212,78 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
     }
     let pb = phi.subcols(0, nb);
     let chat = pb.transpose() * &c * pb;
-    let (c_rt, c_tr) = if nb < n {
-        let pt = phi.subcols(nb, n - nb);
-        (pb.transpose() * &c * pt, pt.transpose() * &c * pb)
-    } else {
-        (Mat::zeros(nb, 0), Mat::zeros(0, nb))
-    };
-    let undamped = matches!(model.damping, DampingMatrix::None);
-    gyroscopic_stage(model, &lam, phi.subcols(0, nb), &chat, &c_rt, &c_tr, undamped, count)
-}
-
-/// The gyroscopic/damped stage on a basis of undamped modes: `lam` all eigenvalues of the
-/// basis (retained R = the first nb, truncated T = the rest), `phi_r` the retained shapes
-/// (n × nb), Ĉ blocks in that basis. Returns the `count` lowest modes.
-#[allow(clippy::too_many_arguments)]
-fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, chat: &Mat<f64>, c_rt: &Mat<f64>, c_tr: &Mat<f64>, undamped: bool, count: usize) -> Result<Vec<Mode>, ModalError> {
-    let n = phi.nrows();
-    let nb = phi.ncols();
-    // Quasi-static correction for the truncated modes T: they follow the retained ones as
-    // η_T ≈ −s Λ_T⁻¹ Ĉ_TR η_R, which adds the mass ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR to the retained
-    // equations: s² (I + ΔM) η + s Ĉ η + Λ η = 0.
     let mut mr = Mat::<f64>::identity(nb, nb);
-    for t in 0..c_rt.ncols() {
-        let l = lam[nb + t];
-        if l > 0.0 {
-            for i in 0..nb {
-                let a = c_rt[(i, t)] / l;
-                if a != 0.0 {
-                    for k in 0..nb {
-                        mr[(i, k)] -= a * c_tr[(t, k)];
+    if nb < n {
+        // Quasi-static correction for the truncated modes T: they follow the retained ones
+        // as η_T ≈ −s Λ_T⁻¹ Ĉ_TR η_R, which adds the mass ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR to the
+        // retained equations: s² (I + ΔM) η + s Ĉ η + Λ η = 0.
+        let pt = phi.subcols(nb, n - nb);
+        let (c_rt, c_tr) = (pb.transpose() * &c * pt, pt.transpose() * &c * pb);
+        for t in 0..n - nb {
+            let l = lam[nb + t];
+            if l > 0.0 {
+                for i in 0..nb {
+                    let a = c_rt[(i, t)] / l;
+                    if a != 0.0 {
+                        for k in 0..nb {
+                            mr[(i, k)] -= a * c_tr[(t, k)];
+                        }
                     }
                 }
             }
         }
     }
+    gyroscopic_stage(model, &lam[..nb], pb, &chat, &mr, undamped, count)
+}
+
+/// Ĉ = Φᵀ C Φ and I + ΔM on the Lanczos basis, C = G + D. The truncated modes enter
+/// ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR only through Φ_T Λ_T⁻¹ Φ_Tᵀ = K⁻¹ − Φ Λ⁻¹ Φᵀ (K positive definite
+/// here), so ΔM = −(Cᵀ Φ)ᵀ K⁻¹ (C Φ) + Ĉ Λ⁻¹ Ĉ, exactly the full-basis value, from nb band
+/// solves.
+fn banded_coupling(model: &FfrModel, g: &super::band::Band, low: &super::lanczos::LowestModes) -> (Mat<f64>, Mat<f64>) {
+    let n = model.n;
+    let nb = low.lam.len();
+    // all nb columns at once, stored row by row
+    let phi_rows: Vec<f64> = (0..n * nb).map(|k| low.phi[(k / nb, k % nb)]).collect();
+    let (mut cphi, mut ctphi, mut tmp) = (vec![0.0; n * nb], vec![0.0; n * nb], vec![0.0; n * nb]);
+    g.mul_rows(&phi_rows, &mut cphi, nb, false);
+    g.mul_rows(&phi_rows, &mut ctphi, nb, true);
+    match &model.damping {
+        DampingMatrix::None => {}
+        DampingMatrix::Band(d) => {
+            d.mul_rows(&phi_rows, &mut tmp, nb, false);
+            cphi.iter_mut().zip(&tmp).for_each(|(a, b)| *a += b);
+            d.mul_rows(&phi_rows, &mut tmp, nb, true);
+            ctphi.iter_mut().zip(&tmp).for_each(|(a, b)| *a += b);
+        }
+        DampingMatrix::Dense(d) => {
+            let dphi = d * &low.phi;
+            let dtphi = d.transpose() * &low.phi;
+            for k in 0..n * nb {
+                cphi[k] += dphi[(k / nb, k % nb)];
+                ctphi[k] += dtphi[(k / nb, k % nb)];
+            }
+        }
+    }
+    let view = |v: &[f64]| faer::MatRef::from_row_major_slice(v, n, nb).to_owned();
+    let c_phi = view(&cphi);
+    let chat = low.phi.transpose() * &c_phi;
+    low.k_factor.solve_rows(&mut cphi, nb); // K⁻¹ C Φ
+    let wy = view(&ctphi).transpose() * view(&cphi);
+    let mr = Mat::from_fn(nb, nb, |i, k| {
+        let back: f64 = (0..nb).map(|t| chat[(i, t)] * chat[(t, k)] / low.lam[t]).sum();
+        (if i == k { 1.0 } else { 0.0 }) - (wy[(i, k)] - back)
+    });
+    (chat, mr)
+}
+
+/// The gyroscopic/damped stage on a basis of undamped modes: `lam` the eigenvalues of the
+/// basis, `phi` its shapes (n × nb), Ĉ = Φᵀ(G + D)Φ, `mr` = I + ΔM the basis mass with the
+/// quasi-static correction for the truncated modes. Returns the `count` lowest modes.
+#[allow(clippy::too_many_arguments)]
+fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, chat: &Mat<f64>, mr: &Mat<f64>, undamped: bool, count: usize) -> Result<Vec<Mode>, ModalError> {
+    let n = phi.nrows();
+    let nb = phi.ncols();
     let scale: f64 = lam[..nb].iter().map(|l| l.abs()).fold(0.0, f64::max).sqrt().max(1e-300);
     let coupled = (0..nb).any(|i| (0..nb).any(|j| chat[(i, j)].abs() > 1e-13 * scale));
     // candidates: (eigenvalue, natural frequency ω_n (rad/s), damping ratio, η)
@@ -237,7 +299,7 @@ fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, c
             }
         }
     } else if undamped && lam[..nb].iter().all(|l| *l > 1e-12 * scale * scale) {
-        raw = conservative_gyroscopic(&lam[..nb], chat, &mr)?;
+        raw = conservative_gyroscopic(&lam[..nb], chat, mr)?;
     } else {
         // Balanced state u = d η, v = η̇ with dᵢ = sqrt|λᵢ| (all entries of the order of the
         // frequencies, which the QR iteration needs far fewer sweeps for):
@@ -333,8 +395,15 @@ fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, c
 /// The undamped gyroscopic problem (I + ΔM) η̈ + Ĝ η̇ + Λ η = 0 with Ĝ skew, Λ > 0 and
 /// I + ΔM positive definite (a conservative rotating blade): with L Lᵀ = I + ΔM,
 /// K' = L⁻¹ Λ L⁻ᵀ = U S Uᵀ and G'' = Uᵀ L⁻¹ Ĝ L⁻ᵀ U, the state (√S ξ, ξ̇) obeys ż = A z with
-/// A = [[0, √S], [−√S, −G'']] real skew-symmetric, so −iA is Hermitian: its real eigenvalues
-/// μ give s = iμ. A Hermitian eigensolver is several times cheaper than the general one.
+/// A = [[0, √S], [−√S, −G'']] real skew-symmetric, whose eigenvalues are ±iμ.
+///
+/// −A² is symmetric positive semi-definite with every μ² twice, and each of its eigenspaces
+/// is invariant under A (A commutes with A²). So one real symmetric eigen-decomposition of
+/// −A² (several times cheaper than the complex Hermitian one of −iA, twice the size in real
+/// terms) gives the spaces, and A restricted to each (2 × 2 for a simple μ:
+/// [[0, −μ], [μ, 0]] in its basis v₀, v₁, eigenvector v₀ − i v₁) gives μ and the complex
+/// shape exactly. Nearly equal μ² are grouped and resolved together by a small Hermitian
+/// solve, so crossing modes are not mixed.
 fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<Vec<(c64, f64, f64, Vec<c64>)>, ModalError> {
     let nb = lam.len();
     let ms = Mat::from_fn(nb, nb, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
@@ -355,27 +424,54 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
     let u = e.U().to_owned();
     let d: Vec<f64> = (0..nb).map(|i| e.S()[i].max(0.0).sqrt()).collect();
     let g2 = u.transpose() * &gp * &u;
-    // H = −i A
-    let h = Mat::<c64>::from_fn(2 * nb, 2 * nb, |i, j| {
-        let a = match (i < nb, j < nb) {
-            (true, true) => 0.0,
-            (true, false) => if j - nb == i { d[i] } else { 0.0 },
-            (false, true) => if i - nb == j { -d[j] } else { 0.0 },
-            (false, false) => -g2[(i - nb, j - nb)],
-        };
-        c64::new(0.0, -a)
+    let a = Mat::<f64>::from_fn(2 * nb, 2 * nb, |i, j| match (i < nb, j < nb) {
+        (true, true) => 0.0,
+        (true, false) => if j - nb == i { d[i] } else { 0.0 },
+        (false, true) => if i - nb == j { -d[j] } else { 0.0 },
+        (false, false) => -0.5 * (g2[(i - nb, j - nb)] - g2[(j - nb, i - nb)]),
     });
-    let he = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
-    let z = he.U();
+    let a2 = &a * &a;
+    let neg_a2 = Mat::from_fn(2 * nb, 2 * nb, |i, j| -0.5 * (a2[(i, j)] + a2[(j, i)]));
+    let se = neg_a2.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
+    let v = se.U();
+    let mu2 = se.S();
+    let top = mu2[2 * nb - 1].max(f64::MIN_POSITIVE);
     let scale = d.iter().fold(0.0f64, |m, x| m.max(*x));
+    // (μ, z) pairs with A z = iμ z, μ > 0
+    let mut found: Vec<(f64, Vec<c64>)> = Vec::with_capacity(nb);
+    let mut i = 0;
+    while i < 2 * nb {
+        let mut j = i + 1;
+        while j < 2 * nb && mu2[j] - mu2[j - 1] <= 1e-8 * top {
+            j += 1;
+        }
+        let vc = v.subcols(i, j - i);
+        let ac = vc.transpose() * &a * vc;
+        if j - i == 2 {
+            let w = 0.5 * (ac[(1, 0)] - ac[(0, 1)]);
+            let sgn = if w > 0.0 { -1.0 } else { 1.0 };
+            let z: Vec<c64> = (0..2 * nb).map(|r| c64::new(vc[(r, 0)], sgn * vc[(r, 1)])).collect();
+            found.push((w.abs(), z));
+        } else {
+            let h = Mat::<c64>::from_fn(j - i, j - i, |r, c| c64::new(0.0, -0.5 * (ac[(r, c)] - ac[(c, r)])));
+            let he = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
+            for k in 0..j - i {
+                let mu = he.S()[k].re;
+                if mu > 0.0 {
+                    let z: Vec<c64> = (0..2 * nb).map(|r| (0..j - i).map(|c| he.U()[(c, k)] * vc[(r, c)]).sum()).collect();
+                    found.push((mu, z));
+                }
+            }
+        }
+        i = j;
+    }
     let mut out = Vec::new();
-    for idx in 0..2 * nb {
-        let mu = he.S()[idx].re;
+    for (mu, z) in found {
         if mu <= 1e-9 * scale {
             continue;
         }
         // ξ'' = u / √S, ξ = U ξ'', η = L⁻ᵀ ξ
-        let xi2: Vec<c64> = (0..nb).map(|r| z[(r, idx)] / d[r].max(f64::MIN_POSITIVE)).collect();
+        let xi2: Vec<c64> = (0..nb).map(|r| z[r] / d[r].max(f64::MIN_POSITIVE)).collect();
         let mut eta: Vec<c64> = (0..nb).map(|r| (0..nb).map(|k| xi2[k] * u[(r, k)]).sum()).collect();
         for i in (0..nb).rev() {
             let mut acc = eta[i];
@@ -388,4 +484,3 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
     }
     Ok(out)
 }
-

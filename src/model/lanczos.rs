@@ -1,0 +1,257 @@
+//! The lowest eigenpairs of K φ = λ M φ for band K and M by shift-invert Lanczos.
+//!
+//! A Campbell point needs a few tens of the lowest modes of a model with hundreds of DOFs;
+//! the dense symmetric eigen-solver computes all of them at O(n³). Here the operator
+//! K⁻¹ M (self-adjoint in the M inner product, its largest eigenvalues θ = 1/λ belong to the
+//! lowest modes) is applied through one band factorisation of K, O(n·kd²), and a Krylov
+//! space of a few times the wanted count is built with full re-orthogonalisation.
+//!
+//! The answer is only returned when it is certain: every wanted Ritz pair has a residual
+//! below 1e-10 of its eigenvalue, and a Sturm count (the number of negative pivots of the
+//! LDLᵀ of K − σM, σ in a gap just above the wanted modes, equals the number of eigenvalues
+//! below σ) confirms that no mode was skipped, as a plain Lanczos iteration can do with
+//! (nearly) repeated eigenvalues. Otherwise the caller uses the dense solver. K must be
+//! positive definite (every pivot positive): a rotating blade whose stiffness at this
+//! speed is singular or indefinite (a hinged lag mode, a divergent one) takes the dense
+//! path.
+
+use super::band::{dot, Band, BandLu};
+use faer::{Mat, Side};
+
+/// Relative residual ‖K⁻¹M φ − θ φ‖_M / θ below which a Ritz pair counts as converged.
+const TOLERANCE: f64 = 1e-10;
+
+/// The lowest modes and the factorisation of K that found them (reused by the caller for
+/// the static correction of the truncated modes).
+pub struct LowestModes {
+    /// Eigenvalues λ ascending.
+    pub lam: Vec<f64>,
+    /// M-orthonormal eigenvectors as columns (n × count).
+    pub phi: Mat<f64>,
+    /// LDLᵀ (band LU without pivoting) of K.
+    pub k_factor: BandLu,
+}
+
+/// A reproducible start vector with every component non-zero (a linear congruential
+/// sequence in [−1, 1]); `seed` gives a different one after a breakdown.
+fn start_vector(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = 0x9E37_79B9_7F4A_7C15u64 ^ seed.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    (0..n)
+        .map(|_| {
+            s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        })
+        .collect()
+}
+
+/// Removes the components along the M-orthonormal `q` from `w` (classical Gram–Schmidt,
+/// repeated once), `mq` holding M q.
+fn orthogonalise(w: &mut [f64], q: &[Vec<f64>], mq: &[Vec<f64>]) {
+    for _ in 0..2 {
+        for (qi, mqi) in q.iter().zip(mq) {
+            let c = dot(mqi, w);
+            w.iter_mut().zip(qi).for_each(|(x, y)| *x -= c * y);
+        }
+    }
+}
+
+/// The `count` lowest eigenpairs of K φ = λ M φ (K, M symmetric band, M positive definite),
+/// or `None` where this method cannot vouch for them (see the module documentation).
+pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
+    let n = k.n();
+    let kd = k.kd();
+    // converge two more than wanted so that the Sturm cut can be placed in the wider gap
+    let target = count + 2;
+    if count == 0 || target + 1 > n {
+        return None;
+    }
+    let mut k_factor = BandLu::new(n, kd);
+    k_factor.factor(k).ok()?;
+    if k_factor.negative_pivots() > 0 {
+        return None;
+    }
+    let mut q: Vec<Vec<f64>> = Vec::new();
+    let mut mq: Vec<Vec<f64>> = Vec::new();
+    let mut alpha: Vec<f64> = Vec::new();
+    let mut beta: Vec<f64> = Vec::new();
+    let mut w = vec![0.0; n];
+    let mut mw = vec![0.0; n];
+    // a new M-normalised direction orthogonal to the Krylov space so far
+    let fresh = |seed: u64, q: &[Vec<f64>], mq: &[Vec<f64>], k_factor: &BandLu| -> Option<(Vec<f64>, Vec<f64>)> {
+        let r = start_vector(n, seed);
+        let mut v = vec![0.0; n];
+        m.mul_vec(&r, &mut v);
+        k_factor.solve(&mut v); // one application damps the stiff components
+        orthogonalise(&mut v, q, mq);
+        let mut mv = vec![0.0; n];
+        m.mul_vec(&v, &mut mv);
+        let norm = dot(&v, &mv).sqrt();
+        if !(norm > 0.0) || !norm.is_finite() {
+            return None;
+        }
+        v.iter_mut().for_each(|x| *x /= norm);
+        mv.iter_mut().for_each(|x| *x /= norm);
+        Some((v, mv))
+    };
+    let (v0, mv0) = fresh(0, &q, &mq, &k_factor)?;
+    q.push(v0);
+    mq.push(mv0);
+    // a failed convergence check costs more than a few extra steps: start late
+    let mut check_at = (2 * target).min(n);
+    let mut seed = 1u64;
+    loop {
+        let j = q.len() - 1;
+        w.copy_from_slice(&mq[j]);
+        k_factor.solve(&mut w);
+        let a = dot(&mq[j], &w);
+        w.iter_mut().zip(&q[j]).for_each(|(x, y)| *x -= a * y);
+        if j > 0 {
+            let b = beta[j - 1];
+            w.iter_mut().zip(&q[j - 1]).for_each(|(x, y)| *x -= b * y);
+        }
+        orthogonalise(&mut w, &q, &mq);
+        m.mul_vec(&w, &mut mw);
+        let b = dot(&w, &mw).max(0.0).sqrt();
+        alpha.push(a);
+        let steps = q.len();
+        if steps >= check_at || steps == n {
+            let rr = ritz(&alpha, &beta, b, &q, target, steps == n);
+            if let Some(found) = rr {
+                return sturm_confirmed(k, m, found, k_factor);
+            }
+            if steps == n {
+                return None;
+            }
+            check_at = (steps + 4).min(n);
+        }
+        let theta_scale = alpha.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        if b > 1e-13 * theta_scale {
+            w.iter_mut().for_each(|x| *x /= b);
+            mw.iter_mut().for_each(|x| *x /= b);
+            q.push(w.clone());
+            mq.push(mw.clone());
+            beta.push(b);
+        } else {
+            // invariant subspace found: continue in the orthogonal complement
+            let (v, mv) = fresh(seed, &q, &mq, &k_factor)?;
+            seed += 1;
+            q.push(v);
+            mq.push(mv);
+            beta.push(0.0);
+        }
+    }
+}
+
+/// Converged Ritz pairs: (λ ascending incl. one beyond the target, vectors of the first
+/// `target`), or `None` if any of the first `target` residuals is too large.
+fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, q: &[Vec<f64>], target: usize, exhausted: bool) -> Option<(Vec<f64>, Mat<f64>)> {
+    let k = alpha.len();
+    let t = Mat::from_fn(k, k, |i, j| {
+        if i == j {
+            alpha[i]
+        } else if i + 1 == j {
+            beta[i]
+        } else if j + 1 == i {
+            beta[j]
+        } else {
+            0.0
+        }
+    });
+    let e = t.self_adjoint_eigen(Side::Lower).ok()?;
+    let s = e.S();
+    let u = e.U();
+    // θ ascending: the wanted ones are the last
+    let pick = |i: usize| k - 1 - i;
+    for i in 0..target {
+        let theta = s[pick(i)];
+        if !(theta > 0.0) {
+            return None;
+        }
+        let residual = if exhausted { 0.0 } else { b_next * u[(k - 1, pick(i))].abs() };
+        if residual > TOLERANCE * theta {
+            return None;
+        }
+    }
+    let lam: Vec<f64> = (0..=target.min(k - 1)).map(|i| 1.0 / s[pick(i)]).collect();
+    let n = q[0].len();
+    let qm = Mat::<f64>::from_fn(n, k, |r, j| q[j][r]);
+    let us = Mat::<f64>::from_fn(k, target, |j, c| u[(j, pick(c))]);
+    Some((lam, &qm * &us))
+}
+
+/// Places σ in the wider of the gaps after mode `count` − 1 and `count`, and accepts the
+/// modes only if K − σM has exactly as many negative pivots as Ritz values below σ.
+fn sturm_confirmed(k: &Band, m: &Band, (lam, phi): (Vec<f64>, Mat<f64>), k_factor: BandLu) -> Option<LowestModes> {
+    let target = phi.ncols();
+    let count = target - 2;
+    // cuts between converged values only: after index count−1 or count
+    let gap = |c: usize| (lam[c] - lam[c - 1]) / lam[c];
+    let cut = if gap(count + 1) > gap(count) { count + 1 } else { count };
+    if !(gap(cut) > 1e-8) {
+        return None;
+    }
+    let sigma = (lam[cut - 1] * lam[cut]).sqrt();
+    let mut shifted = Band::zeros(k.n(), k.kd());
+    shifted.set_combination(&[(1.0, k), (-sigma, m)]);
+    let mut f = BandLu::new(k.n(), k.kd());
+    f.factor(&shifted).ok()?;
+    if f.negative_pivots() != cut {
+        return None;
+    }
+    let phi = phi.subcols(0, count).to_owned();
+    Some(LowestModes { lam: lam[..count].to_vec(), phi, k_factor })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn diagonal(values: &[f64]) -> Band {
+        let mut b = Band::zeros(values.len(), 2);
+        for (i, v) in values.iter().enumerate() {
+            b.add(i, i, *v);
+        }
+        b
+    }
+
+    #[test]
+    fn finds_the_lowest_of_a_known_spectrum() {
+        // K = diag(i + 1) with M = diag(2): λᵢ = (i + 1) / 2
+        let n = 80;
+        let k = diagonal(&(0..n).map(|i| (i + 1) as f64).collect::<Vec<_>>());
+        let m = diagonal(&vec![2.0; n]);
+        let low = lowest_modes(&k, &m, 10).expect("simple spectrum");
+        for (i, l) in low.lam.iter().enumerate() {
+            assert!((l - (i + 1) as f64 / 2.0).abs() < 1e-12, "λ{i} = {l}");
+        }
+    }
+
+    #[test]
+    fn a_missed_double_eigenvalue_is_caught_by_the_sturm_count() {
+        // λ = 1 twice, then 2, 3, …: Ritz values that list 1 once (what a Krylov space
+        // without the second copy converges to) must be refused, the full list accepted.
+        let n = 40;
+        let mut d: Vec<f64> = (0..n).map(|i| i as f64).collect();
+        d[0] = 1.0;
+        let (k, m) = (diagonal(&d), diagonal(&vec![1.0; n]));
+        let unit = |cols: usize| Mat::<f64>::from_fn(n, cols, |r, c| if r == c { 1.0 } else { 0.0 });
+        let factor = || {
+            let mut f = BandLu::new(n, 2);
+            f.factor(&k).unwrap();
+            f
+        };
+        let missed: Vec<f64> = (1..=9).map(|i| i as f64).collect(); // 1, 2, …, 9
+        assert!(sturm_confirmed(&k, &m, (missed, unit(8)), factor()).is_none());
+        let complete: Vec<f64> = std::iter::once(1.0).chain((1..=8).map(|i| i as f64)).collect(); // 1, 1, 2, …, 8
+        let ok = sturm_confirmed(&k, &m, (complete, unit(8)), factor()).expect("the complete list passes");
+        assert_eq!(ok.lam, vec![1.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    }
+
+    #[test]
+    fn an_indefinite_stiffness_is_left_to_the_dense_solver() {
+        let n = 60;
+        let mut d: Vec<f64> = (0..n).map(|i| (i + 1) as f64).collect();
+        d[3] = -2.0;
+        assert!(lowest_modes(&diagonal(&d), &diagonal(&vec![1.0; n]), 8).is_none());
+    }
+}
