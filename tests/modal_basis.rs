@@ -25,7 +25,7 @@ fn check(damped: bool) {
             let motion = steady_rotation(&blade.rotor, speed);
             let count = 10;
             let full = modes_with_basis(&model, &motion, count, model.n).unwrap();
-            let red = modes_with_basis(&model, &motion, count, default_basis(model.n, count)).unwrap();
+            let red = modes_with_basis(&model, &motion, count, default_basis(&model, count)).unwrap();
             for (a, b) in full.iter().zip(&red) {
                 assert!((a.frequency_hz - b.frequency_hz).abs() < 1e-5 * a.frequency_hz, "Ω = {speed}: full {} vs reduced {}", a.frequency_hz, b.frequency_hz);
                 assert!((a.damping_ratio - b.damping_ratio).abs() < 1e-3 * a.damping_ratio.abs().max(1e-3), "Ω = {speed}: damping full {} vs reduced {}", a.damping_ratio, b.damping_ratio);
@@ -43,8 +43,9 @@ fn hermitian_path_for_the_conservative_problem_matches_the_general_eigensolver()
     let mut b = a.clone();
     b.damping = Damping::StiffnessProportional { beta: 1e-15 };
     for speed in [10.0, 44.4, 60.0] {
-        let fa = ffr_blade::model::modal::modes_at(&FfrModel::new(&a, ModelOptions::default()), &steady_rotation(&a.rotor, speed), 12).unwrap();
-        let fb = ffr_blade::model::modal::modes_at(&FfrModel::new(&b, ModelOptions::default()), &steady_rotation(&b.rotor, speed), 12).unwrap();
+        // the same basis for both (the default one depends on whether there is damping)
+        let fa = modes_with_basis(&FfrModel::new(&a, ModelOptions::default()), &steady_rotation(&a.rotor, speed), 12, 24).unwrap();
+        let fb = modes_with_basis(&FfrModel::new(&b, ModelOptions::default()), &steady_rotation(&b.rotor, speed), 12, 24).unwrap();
         for (x, y) in fa.iter().zip(&fb) {
             assert!((x.frequency_hz - y.frequency_hz).abs() < 1e-9 * x.frequency_hz, "Ω = {speed}: {} vs {}", x.frequency_hz, y.frequency_hz);
             assert_eq!(x.kind, y.kind);

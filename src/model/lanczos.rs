@@ -44,14 +44,14 @@ fn start_vector(n: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
-/// Removes the components along the M-orthonormal `q` from `w` (classical Gram–Schmidt,
-/// repeated once), `mq` holding M q.
+/// Removes the components along the M-orthonormal `q` from `w` (one classical Gram–Schmidt
+/// pass after the three-term recurrence), `mq` holding M q. Should orthogonality still be
+/// lost, the spurious copies of converged values it creates fail the Sturm count and the
+/// dense solver answers.
 fn orthogonalise(w: &mut [f64], q: &[Vec<f64>], mq: &[Vec<f64>]) {
-    for _ in 0..2 {
-        for (qi, mqi) in q.iter().zip(mq) {
-            let c = dot(mqi, w);
-            w.iter_mut().zip(qi).for_each(|(x, y)| *x -= c * y);
-        }
+    for (qi, mqi) in q.iter().zip(mq) {
+        let c = dot(mqi, w);
+        w.iter_mut().zip(qi).for_each(|(x, y)| *x -= c * y);
     }
 }
 

@@ -167,15 +167,21 @@ pub fn mac(a: &Weighted, b: &Weighted) -> f64 {
 }
 
 /// Size of the undamped modal basis used for the gyroscopic/damped problem when `count`
-/// modes are wanted. With the quasi-static correction for the truncated modes this changes
-/// the wanted frequencies by < 1e-5 (checked against the full basis in tests/modal_basis.rs).
-pub fn default_basis(n: usize, count: usize) -> usize {
-    n.min((count + 12).max(20))
+/// modes of `model` are wanted. With the quasi-static correction for the truncated modes
+/// this changes the wanted frequencies by < 1e-5 and, with damping, the damping ratios by
+/// < 1e-3 (checked against the full basis in tests/modal_basis.rs). Damping couples the
+/// modes more widely than the gyroscopic terms alone, hence the larger basis for it.
+pub fn default_basis(model: &FfrModel, count: usize) -> usize {
+    let wanted = match model.damping {
+        DampingMatrix::None => (count + 6).max(16),
+        _ => (count + 12).max(20),
+    };
+    model.n.min(wanted)
 }
 
 /// The `count` lowest modes of the blade linearised around the steady hub motion (ω̇ = 0).
 pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Vec<Mode>, ModalError> {
-    modes_with_basis(model, motion, count, default_basis(model.n, count))
+    modes_with_basis(model, motion, count, default_basis(model, count))
 }
 
 /// As [`modes_at`] with an explicit basis size `basis` (clamped to 1..=n); `basis = n` solves
@@ -363,15 +369,16 @@ fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, c
     // lowest natural frequency first
     raw.sort_by(|a, b| a.1.total_cmp(&b.1));
     raw.truncate(count.min(raw.len()));
+    // shapes Φ η of all modes at once, real and imaginary parts as two real products
+    let m_out = raw.len();
+    let eta_re = Mat::<f64>::from_fn(nb, m_out, |j, c| raw[c].3[j].re);
+    let eta_im = Mat::<f64>::from_fn(nb, m_out, |j, c| raw[c].3[j].im);
+    let (sh_re, sh_im) = (phi * &eta_re, phi * &eta_im);
     let modes: Vec<Mode> = raw
         .into_iter()
-        .map(|(s, wn, damping_ratio, eta)| {
-            let mut shape = vec![c64::new(0.0, 0.0); n];
-            for (r, sh) in shape.iter_mut().enumerate() {
-                for (j, e) in eta.iter().enumerate() {
-                    *sh += *e * phi[(r, j)];
-                }
-            }
+        .enumerate()
+        .map(|(c, (s, wn, damping_ratio, _))| {
+            let mut shape: Vec<c64> = (0..n).map(|r| c64::new(sh_re[(r, c)], sh_im[(r, c)])).collect();
             let (imax, _) = shape.iter().enumerate().fold((0, 0.0), |a, (i, z)| if z.norm() > a.1 { (i, z.norm()) } else { a });
             let piv = shape[imax];
             if piv.norm() > 0.0 {
@@ -393,9 +400,9 @@ fn gyroscopic_stage(model: &FfrModel, lam: &[f64], phi: faer::MatRef<'_, f64>, c
 }
 
 /// The undamped gyroscopic problem (I + ΔM) η̈ + Ĝ η̇ + Λ η = 0 with Ĝ skew, Λ > 0 and
-/// I + ΔM positive definite (a conservative rotating blade): with L Lᵀ = I + ΔM,
-/// K' = L⁻¹ Λ L⁻ᵀ = U S Uᵀ and G'' = Uᵀ L⁻¹ Ĝ L⁻ᵀ U, the state (√S ξ, ξ̇) obeys ż = A z with
-/// A = [[0, √S], [−√S, −G'']] real skew-symmetric, whose eigenvalues are ±iμ.
+/// I + ΔM = L Lᵀ positive definite (a conservative rotating blade): with D = √Λ, the state
+/// u = D η, v = Lᵀ η̇ obeys ż = A z with
+/// A = [[0, D L⁻ᵀ], [−L⁻¹ D, −L⁻¹ Ĝ L⁻ᵀ]] real skew-symmetric, whose eigenvalues are ±iμ.
 ///
 /// −A² is symmetric positive semi-definite with every μ² twice, and each of its eigenspaces
 /// is invariant under A (A commutes with A²). So one real symmetric eigen-decomposition of
@@ -409,26 +416,19 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
     let ms = Mat::from_fn(nb, nb, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
     let llt = ms.llt(Side::Lower).map_err(|_| ModalError::MassNotPositive)?;
     let l = llt.L();
-    // L⁻¹ A L⁻ᵀ for symmetric A is L⁻¹ (L⁻¹ A)ᵀ; for skew A the same with a sign
-    let congruence = |a: Mat<f64>, sign: f64| {
-        let mut x = a;
-        solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
-        let mut y = x.transpose().to_owned();
-        solve_lower_triangular_in_place(l, y.as_mut(), Par::Seq);
-        Mat::from_fn(nb, nb, |i, j| sign * y[(i, j)])
-    };
-    let kp = congruence(Mat::from_fn(nb, nb, |i, j| if i == j { lam[i] } else { 0.0 }), 1.0);
-    let kps = Mat::from_fn(nb, nb, |i, j| 0.5 * (kp[(i, j)] + kp[(j, i)]));
-    let gp = congruence(g.clone(), -1.0);
-    let e = kps.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
-    let u = e.U().to_owned();
-    let d: Vec<f64> = (0..nb).map(|i| e.S()[i].max(0.0).sqrt()).collect();
-    let g2 = u.transpose() * &gp * &u;
+    let d: Vec<f64> = lam.iter().map(|x| x.max(0.0).sqrt()).collect();
+    // B = L⁻¹ D (lower triangular solve on a diagonal), G' = L⁻¹ Ĝ L⁻ᵀ = L⁻¹ (L⁻¹ Ĝᵀ)ᵀ
+    let mut b = Mat::<f64>::from_fn(nb, nb, |i, j| if i == j { d[i] } else { 0.0 });
+    solve_lower_triangular_in_place(l, b.as_mut(), Par::Seq);
+    let mut x = g.transpose().to_owned();
+    solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
+    let mut gp = x.transpose().to_owned();
+    solve_lower_triangular_in_place(l, gp.as_mut(), Par::Seq);
     let a = Mat::<f64>::from_fn(2 * nb, 2 * nb, |i, j| match (i < nb, j < nb) {
         (true, true) => 0.0,
-        (true, false) => if j - nb == i { d[i] } else { 0.0 },
-        (false, true) => if i - nb == j { -d[j] } else { 0.0 },
-        (false, false) => -0.5 * (g2[(i - nb, j - nb)] - g2[(j - nb, i - nb)]),
+        (true, false) => b[(j - nb, i)],
+        (false, true) => -b[(i - nb, j)],
+        (false, false) => -0.5 * (gp[(i - nb, j - nb)] - gp[(j - nb, i - nb)]),
     });
     let a2 = &a * &a;
     let neg_a2 = Mat::from_fn(2 * nb, 2 * nb, |i, j| -0.5 * (a2[(i, j)] + a2[(j, i)]));
@@ -439,20 +439,25 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
     let scale = d.iter().fold(0.0f64, |m, x| m.max(*x));
     // (μ, z) pairs with A z = iμ z, μ > 0
     let mut found: Vec<(f64, Vec<c64>)> = Vec::with_capacity(nb);
+    let mut av = vec![0.0; 2 * nb];
     let mut i = 0;
     while i < 2 * nb {
         let mut j = i + 1;
         while j < 2 * nb && mu2[j] - mu2[j - 1] <= 1e-8 * top {
             j += 1;
         }
-        let vc = v.subcols(i, j - i);
-        let ac = vc.transpose() * &a * vc;
         if j - i == 2 {
-            let w = 0.5 * (ac[(1, 0)] - ac[(0, 1)]);
+            // w = v₁ᵀ A v₀
+            for (r, o) in av.iter_mut().enumerate() {
+                *o = (0..2 * nb).map(|c| a[(r, c)] * v[(c, i)]).sum();
+            }
+            let w: f64 = (0..2 * nb).map(|r| v[(r, i + 1)] * av[r]).sum();
             let sgn = if w > 0.0 { -1.0 } else { 1.0 };
-            let z: Vec<c64> = (0..2 * nb).map(|r| c64::new(vc[(r, 0)], sgn * vc[(r, 1)])).collect();
+            let z: Vec<c64> = (0..2 * nb).map(|r| c64::new(v[(r, i)], sgn * v[(r, i + 1)])).collect();
             found.push((w.abs(), z));
         } else {
+            let vc = v.subcols(i, j - i);
+            let ac = vc.transpose() * &a * vc;
             let h = Mat::<c64>::from_fn(j - i, j - i, |r, c| c64::new(0.0, -0.5 * (ac[(r, c)] - ac[(c, r)])));
             let he = h.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
             for k in 0..j - i {
@@ -465,21 +470,13 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
         }
         i = j;
     }
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(found.len());
     for (mu, z) in found {
         if mu <= 1e-9 * scale {
             continue;
         }
-        // ξ'' = u / √S, ξ = U ξ'', η = L⁻ᵀ ξ
-        let xi2: Vec<c64> = (0..nb).map(|r| z[r] / d[r].max(f64::MIN_POSITIVE)).collect();
-        let mut eta: Vec<c64> = (0..nb).map(|r| (0..nb).map(|k| xi2[k] * u[(r, k)]).sum()).collect();
-        for i in (0..nb).rev() {
-            let mut acc = eta[i];
-            for k in i + 1..nb {
-                acc -= eta[k] * l[(k, i)];
-            }
-            eta[i] = acc / l[(i, i)];
-        }
+        // η = D⁻¹ u
+        let eta: Vec<c64> = (0..nb).map(|r| z[r] / d[r].max(f64::MIN_POSITIVE)).collect();
         out.push((c64::new(0.0, mu), mu, 0.0, eta));
     }
     Ok(out)
