@@ -1724,8 +1724,6 @@ fn g_recovery() -> Vec<Case> {
 // Known deviations from the standard / the documented behaviour
 // ------------------------------------------------------------------------------------------
 
-const MASK_ANY: &str = "src/fmi/ffi.rs gives this function the mask ANY, but FMI 2.0 section 4.2.4 forbids it in this state: the call is refused as \"not provided/supported\" instead of as an illegal call sequence, so the log line does not say \"Illegal call sequence\" nor name the state, and the instance is moved to Terminated although illegal call sequences leave it where it was (ffi.rs)";
-const INTEGER_STATUS_NULL: &str = "fmi2GetIntegerStatus does not check its `value` pointer (the other fmi2Get*Status do; ffi.rs: every entry point checks its pointers): a NULL out pointer is answered with fmi2Discard (no status available) instead of fmi2Error, and the instance is not moved to Terminated";
 const STATUS_IN_ERROR: &str = "FMI 2.0 section 4.2.4 does not allow fmi2Get*Status in the error state; the implementation maps the error state to Terminated, where they are allowed, so it answers instead of refusing with fmi2Error";
 
 /// (function, case description, why). Remove an entry when src/ is fixed: the test fails on
@@ -1736,21 +1734,6 @@ const KNOWN_DEVIATIONS: &[(&str, &str, &str)] = &[
     ("fmi2GetIntegerStatus", "called in error", STATUS_IN_ERROR),
     ("fmi2GetBooleanStatus", "called in error", STATUS_IN_ERROR),
     ("fmi2GetStringStatus", "called in error", STATUS_IN_ERROR),
-    ("fmi2GetDirectionalDerivative", "called in instantiated", MASK_ANY),
-    ("fmi2SetRealInputDerivatives", "called in stepFailed", MASK_ANY),
-    ("fmi2SetRealInputDerivatives", "called in terminated", MASK_ANY),
-    ("fmi2SetRealInputDerivatives", "called in error", MASK_ANY),
-    ("fmi2GetRealOutputDerivatives", "called in instantiated", MASK_ANY),
-    ("fmi2GetRealOutputDerivatives", "called in initializationMode", MASK_ANY),
-    ("fmi2CancelStep", "called in instantiated", MASK_ANY),
-    ("fmi2CancelStep", "called in initializationMode", MASK_ANY),
-    ("fmi2CancelStep", "called in stepComplete", MASK_ANY),
-    ("fmi2CancelStep", "called in stepFailed", MASK_ANY),
-    ("fmi2CancelStep", "called in terminated", MASK_ANY),
-    ("fmi2CancelStep", "called in error", MASK_ANY),
-    ("fmi2GetIntegerStatus", "value = NULL, in stepComplete", INTEGER_STATUS_NULL),
-    ("fmi2GetIntegerStatus", "value = NULL, in stepFailed", INTEGER_STATUS_NULL),
-    ("fmi2GetIntegerStatus", "value = NULL, in terminated", INTEGER_STATUS_NULL),
 ];
 
 // ------------------------------------------------------------------------------------------

@@ -406,17 +406,17 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedSta
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize, _z: *const fmi2ValueReference, _nz: usize, _dv: *const fmi2Real, _dz: *mut fmi2Real) -> fmi2Status {
-    call(c, "fmi2GetDirectionalDerivative", ANY, |_| Err(Failure::error("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false)")))
+    call(c, "fmi2GetDirectionalDerivative", GET_VALUES, |_| Err(Failure::error("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false)")))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *const fmi2Real) -> fmi2Status {
-    call(c, "fmi2SetRealInputDerivatives", ANY, |_| Err(Failure::error("fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false)")))
+    call(c, "fmi2SetRealInputDerivatives", SET_INPUTS, |_| Err(Failure::error("fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false)")))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *mut fmi2Real) -> fmi2Status {
-    call(c, "fmi2GetRealOutputDerivatives", ANY, |_| Err(Failure::error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)")))
+    call(c, "fmi2GetRealOutputDerivatives", STATUS_MASK, |_| Err(Failure::error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)")))
 }
 
 #[no_mangle]
@@ -449,7 +449,8 @@ pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, currentCommunicationPoint:
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2CancelStep", ANY, |_| Err(Failure::error("fmi2CancelStep: steps run synchronously, there is nothing to cancel")))
+    // allowed only in stepInProgress, a state this FMU never enters (steps are synchronous)
+    call(c, "fmi2CancelStep", 0, |_| Err(Failure::error("fmi2CancelStep: steps run synchronously, there is nothing to cancel")))
 }
 
 const DO_STEP_STATUS: fmi2StatusKind = 0;
@@ -490,8 +491,13 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
-    call(c, "fmi2GetIntegerStatus", STATUS_MASK, |_| Err(Failure { status: Status::Discard, message: format!("fmi2GetIntegerStatus: status kind {s} is not available") }))
+pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+    call(c, "fmi2GetIntegerStatus", STATUS_MASK, |_| {
+        if value.is_null() {
+            return Err(Failure::error("fmi2GetIntegerStatus: `value` must not be NULL"));
+        }
+        Err(Failure { status: Status::Discard, message: format!("fmi2GetIntegerStatus: status kind {s} is not available") })
+    })
 }
 
 #[no_mangle]
