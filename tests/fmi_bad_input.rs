@@ -1620,6 +1620,7 @@ fn g_recovery() -> Vec<Case> {
     req("step", unsafe { fmi2DoStep(f.c, 0.0, 1e-3, 0) }, fmi2OK, &f);
     let mut good: fmi2FMUstate = null_mut();
     req("get", unsafe { fmi2GetFMUstate(f.c, &mut good) }, fmi2OK, &f);
+    let tip_before = f.get_real(VR_TIP_DISP + 2).1;
     let mut bytes = snapshot(&f);
     bytes[diff[0]] = bb[diff[0]];
     bytes[diff[1]] = 0xff; // 255 modes, more than the model's coordinates
@@ -1637,6 +1638,13 @@ fn g_recovery() -> Vec<Case> {
     let post = probe(&f);
     if post != "Terminated" {
         problems.push(format!("the instance is {post} afterwards, expected Terminated"));
+    }
+    // nothing of the refused bytes may stick: parameters and outputs are those from before
+    let mut modal_after = -1;
+    unsafe { fmi2GetBoolean(f.c, &VR_MODAL, 1, &mut modal_after) };
+    let tip_after = f.get_real(VR_TIP_DISP + 2).1;
+    if modal_after != 0 || tip_after != tip_before {
+        problems.push(format!("half applied: modal = {modal_after}, tip displacement {tip_after} (before: {tip_before})"));
     }
     out.push(Case {
         func: "fmi2SetFMUstate".into(),

@@ -463,6 +463,32 @@ impl Instance {
     /// Restores a serialised state.
     pub fn restore(&mut self, bytes: &[u8]) -> R<()> {
         let s = super::state::decode(bytes, self)?;
+        // Well-formed bytes can still fail to apply (a model that cannot be built with the
+        // stored parameters): then everything is put back as it was, so nothing is lost.
+        let before = (self.params, self.start_time, self.inputs.clone(), self.time, self.state, self.sim_params, self.sim_initialised, self.outputs_valid);
+        let sim_before = self.sim.as_ref().filter(|_| self.sim_initialised).map(|sim| {
+            let (x, v, a) = sim.state();
+            (x.to_vec(), v.to_vec(), a.to_vec())
+        });
+        let kept_sim = if self.sim_params != Some(s.params) { self.sim.take() } else { None };
+        let result = self.apply_restored(s);
+        if result.is_err() {
+            (self.params, self.start_time, self.time, self.state, self.sim_params, self.sim_initialised, self.outputs_valid) = (before.0, before.1, before.3, before.4, before.5, before.6, before.7);
+            self.inputs = before.2;
+            if kept_sim.is_some() {
+                self.sim = kept_sim;
+            }
+            self.fill_inputs();
+            if let (Some(sim), Some((x, v, a))) = (self.sim.as_mut(), sim_before) {
+                // the same model and vectors it had a moment ago: cannot fail
+                let _ = sim.set_inputs(&self.io_in);
+                let _ = sim.set_state(self.time, &x, &v, &a);
+            }
+        }
+        result
+    }
+
+    fn apply_restored(&mut self, s: super::state::Decoded) -> R<()> {
         self.params = s.params;
         self.start_time = s.start_time;
         self.inputs.copy_from_slice(&s.inputs);
