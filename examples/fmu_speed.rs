@@ -1,7 +1,7 @@
 //! The FMU's own computation through its C API, in-process: real-time factor of fmi2DoStep
 //! for the default blade with a 1 ms internal step and 10 ms communication steps, nodal and
 //! modal (10 modes). Used by packaging/bench. NO_OUTPUTS=1 skips fmi2GetReal, to separate the
-//! cost of the outputs (root loads by force summation over every mass sample) from the step.
+//! cost of the outputs (linear maps of the coordinates, src/model/outputs.rs) from the step.
 
 use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;

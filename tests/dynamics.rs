@@ -364,3 +364,62 @@ fn undamped_modes_used_by_the_modal_form_are_mass_orthonormal() {
         }
     }
 }
+
+/// The output maps (root loads, tip and station motion as linear maps of the coordinates)
+/// against the direct summation over every mass sample and aero load point, which keeps some
+/// second-order products: the two must differ only at second order in the deformation (the
+/// difference falls 100× when the deformation falls 10×), the motion outputs not at all, and
+/// the modal maps must equal the nodal ones evaluated at q = Φη.
+#[test]
+fn output_maps_equal_the_summation_to_first_order() {
+    use ffr_blade::model::outputs::OutputMap;
+    let blade = ffr_blade::io::default_blade();
+    let sim = Simulator::new(&blade, nodal(InitialState::Rest, 0.8, 1e-3)).unwrap();
+    let (model, aero) = (&sim.model, &sim.aero);
+    let map = OutputMap::new(model, aero);
+    let n = model.n;
+    let ns = aero.station_count();
+    let motion = HubMotion { omega: Vector3::new(1.0, -2.0, 40.0), omega_dot: Vector3::new(3.0, -2.0, 5.0), acc: Vector3::new(1.0, 2.0, 3.0), gravity: Vector3::new(0.0, 0.0, -9.81) };
+    let mut seed = 12345u64;
+    let mut rnd = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let loads: Vec<f64> = (0..6 * ns).map(|_| 500.0 * rnd()).collect();
+    let (dq, dv, da): (Vec<f64>, Vec<f64>, Vec<f64>) = ((0..n).map(|_| rnd()).collect(), (0..n).map(|_| 30.0 * rnd()).collect(), (0..n).map(|_| 900.0 * rnd()).collect());
+    let mut out = Outputs::new(ns);
+    let mut gap = Vec::new();
+    for eps in [1e-3, 1e-4] {
+        let scale = |v: &[f64]| v.iter().map(|x| eps * x).collect::<Vec<f64>>();
+        let (q, v, a) = (scale(&dq), scale(&dv), scale(&da));
+        map.evaluate(&motion, &loads, &q, &v, &a, &mut out);
+        let (fi, mi) = model.inertial_resultant(&motion, &q, &v, &a);
+        let (fe, me) = aero.resultant(&q, &loads);
+        let (f_ref, m_ref) = (fe - fi, me - mi);
+        gap.push(((out.root_force - f_ref).norm() / f_ref.norm(), (out.root_moment - m_ref).norm() / m_ref.norm()));
+        let (d, r) = model.node_motion(&q, model.mesh.nodes.len() - 1);
+        assert!((out.tip_disp - d).norm() <= 1e-13 * d.norm() && (out.tip_rot - r).norm() <= 1e-13 * r.norm());
+        for j in 0..ns {
+            let (d, vel, th) = aero.station_motion(j, &q, &v);
+            assert!((out.aero_disp[j] - d).norm() <= 1e-12 * d.norm().max(1e-30), "station {j} displacement");
+            assert!((out.aero_vel[j] - vel).norm() <= 1e-12 * vel.norm().max(1e-30), "station {j} velocity");
+            assert!((out.aero_rot[j] - th).norm() <= 1e-12 * th.norm().max(1e-30), "station {j} rotation");
+        }
+    }
+    eprintln!("relative difference to the summation (force, moment): {gap:?}");
+    assert!(gap[0].1 < 1e-3 && gap[0].0 < 1e-3, "first order must agree: {gap:?}");
+    assert!(gap[1].1 < gap[0].1 / 50.0 + 1e-13 && gap[1].0 < gap[0].0 / 50.0 + 1e-13, "the difference must be of second order: {gap:?}");
+    // modal coordinates: maps projected on Φ equal the nodal maps at q = Φη
+    let m = 7;
+    let phi: Vec<f64> = (0..n * m).map(|_| rnd()).collect();
+    let modal = map.projected(&phi, m);
+    let eta: Vec<Vec<f64>> = (0..3).map(|_| (0..m).map(|_| 1e-3 * rnd()).collect()).collect();
+    let full: Vec<Vec<f64>> = eta.iter().map(|e| (0..n).map(|i| (0..m).map(|j| phi[j * n + i] * e[j]).sum()).collect()).collect();
+    let mut out_m = Outputs::new(ns);
+    modal.evaluate(&motion, &loads, &eta[0], &eta[1], &eta[2], &mut out_m);
+    map.evaluate(&motion, &loads, &full[0], &full[1], &full[2], &mut out);
+    assert!((out_m.root_moment - out.root_moment).norm() <= 1e-12 * out.root_moment.norm());
+    assert!((out_m.root_force - out.root_force).norm() <= 1e-12 * out.root_force.norm());
+    assert!((out_m.tip_disp - out.tip_disp).norm() <= 1e-12 * out.tip_disp.norm());
+    assert!((out_m.aero_vel[ns - 1] - out.aero_vel[ns - 1]).norm() <= 1e-12 * out.aero_vel[ns - 1].norm());
+}

@@ -185,6 +185,52 @@ impl AeroModel {
         (f_tot, m_tot)
     }
 
+    /// The resultant as maps per station j: Σ wⱼ of its interpolation weights, Σ wⱼ P of
+    /// the load points, and the 3 × n map Σ wⱼ (d + θ × u_e) of their displacement, so that
+    /// force = Σⱼ wⱼ fⱼ and moment = Σⱼ (Pⱼ + Uⱼ q) × fⱼ + wⱼ mⱼ, exactly [`Self::resultant`].
+    pub fn resultant_maps(&self) -> (Vec<f64>, Vec<Vector3<f64>>, Vec<f64>) {
+        let (n, ns) = (self.n, self.station_count());
+        let (mut w, mut pw, mut u) = (vec![0.0; ns], vec![Vector3::zeros(); ns], vec![0.0; ns * 3 * n]);
+        for p in &self.points {
+            // d + θ × u_e = [I, −ũ_e] x
+            let mut du = SMatrix::<f64, 3, 6>::zeros();
+            du.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
+            du.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-tilde(&p.offset)));
+            let rows = du * p.shape;
+            for (j, wj) in p.stations {
+                if wj == 0.0 {
+                    continue;
+                }
+                w[j] += wj;
+                pw[j] += wj * p.point;
+                for a in 0..12 {
+                    let Some(i) = p.map[a] else { continue };
+                    for k in 0..3 {
+                        u[(3 * j + k) * n + i] += wj * rows[(k, a)];
+                    }
+                }
+            }
+        }
+        (w, pw, u)
+    }
+
+    /// Per station j, the 3 × n maps of its load point's displacement and rotation (rows
+    /// 3j..3j+3 of each), as [`Self::station_motion`].
+    pub fn motion_maps(&self) -> (Vec<f64>, Vec<f64>) {
+        let (n, ns) = (self.n, self.station_count());
+        let (mut d, mut r) = (vec![0.0; ns * 3 * n], vec![0.0; ns * 3 * n]);
+        for (j, row) in self.rows.iter().enumerate() {
+            for a in 0..12 {
+                let Some(i) = row.map[a] else { continue };
+                for k in 0..3 {
+                    d[(3 * j + k) * n + i] += row.disp[(k, a)];
+                    r[(3 * j + k) * n + i] += row.rot[(k, a)];
+                }
+            }
+        }
+        (d, r)
+    }
+
     /// Displacement (m), velocity (m/s) and rotation (rad) of station j's load point, root frame.
     pub fn station_motion(&self, j: usize, q: &[f64], qd: &[f64]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let r = &self.rows[j];

@@ -18,6 +18,7 @@ use super::band::{Band, BandLu, SingularPivot};
 use super::blade::Blade;
 use super::dense::{Dense, DenseLu};
 use super::ffr::{DampingMatrix, FfrModel, HubMotion, ModelOptions};
+use super::outputs::OutputMap;
 use super::section::{tilde, N_FIELD_BASIS};
 use nalgebra::Vector3;
 
@@ -351,6 +352,8 @@ pub struct Simulator {
     loads_current: bool,
     factored: Option<(HubMotion, f64)>,
     inputs: Inputs,
+    /// Outputs as linear maps of the integrator's coordinates.
+    out_map: OutputMap,
 }
 
 /// Packs the station loads as [f₁; m₁; …; f_N; m_N].
@@ -461,9 +464,15 @@ impl Simulator {
                 Backend::Modal { core: Core::new(inv, modes, Dense::zeros(modes), DenseLu::new(modes), mass_lu), phi }
             }
         };
+        let nodal_map = OutputMap::new(&model, &aero);
+        let out_map = match &backend {
+            Backend::Nodal(_) => nodal_map,
+            Backend::Modal { core, phi } => nodal_map.projected(phi, core.m),
+        };
         Ok(Simulator {
             params: Params::new(options.rho_inf),
             backend,
+            out_map,
             time: 0.0,
             q: vec![0.0; n],
             qd: vec![0.0; n],
@@ -697,21 +706,8 @@ impl Simulator {
     /// Outputs at the current time and inputs, into preallocated `out`.
     pub fn outputs(&mut self, out: &mut Outputs) {
         pack(&mut self.loads, &self.inputs);
-        let motion = self.inputs.motion;
-        let (fi, mi) = self.model.inertial_resultant(&motion, &self.q, &self.qd, &self.qdd);
-        let (fe, me) = self.aero.resultant(&self.q, &self.loads);
-        out.root_force = fe - fi;
-        out.root_moment = me - mi;
-        let tip = self.model.mesh.nodes.len() - 1;
-        let (d, r) = self.model.node_motion(&self.q, tip);
-        out.tip_disp = d;
-        out.tip_rot = r;
-        for j in 0..self.aero.station_count() {
-            let (d, v, th) = self.aero.station_motion(j, &self.q, &self.qd);
-            out.aero_disp[j] = d;
-            out.aero_vel[j] = v;
-            out.aero_rot[j] = th;
-        }
+        let (x, v, a) = self.state();
+        self.out_map.evaluate(&self.inputs.motion, &self.loads, x, v, a, out);
     }
 }
 

@@ -15,6 +15,7 @@ pub mod mesh;
 pub mod dense;
 pub mod dynamics;
 pub mod modal;
+pub mod outputs;
 pub mod section;
 pub mod statics;
 

@@ -1,0 +1,148 @@
+//! The outputs of the time integration (root loads, tip motion, motion of every aero
+//! station) as precomputed linear maps of the integrator's own coordinates.
+//!
+//! Summing the inertial resultant over every mass sample and the aero resultant over every
+//! load point costs far more than a time step of the modal form. Both are, to the first order
+//! in the deformation that the model keeps, linear in (q, q̇, q̈) with coefficients linear in
+//! the hub motion and the station loads ([`super::ffr::InertialMaps`],
+//! [`super::aero::AeroModel::resultant_maps`]); the motion outputs are linear in q and q̇.
+//! The maps are built once for nodal coordinates and, in modal form, multiplied by Φ, so an
+//! evaluation costs a few dot products of the coordinate length and never rebuilds q = Φη.
+
+use super::aero::AeroModel;
+use super::band::dot;
+use super::dynamics::Outputs;
+use super::ffr::{FfrModel, HubMotion};
+use super::section::N_FIELD_BASIS;
+use nalgebra::Vector3;
+
+#[derive(Clone, Debug)]
+pub struct OutputMap {
+    /// Number of coordinates (columns of every map).
+    m: usize,
+    stations: usize,
+    zeroth: [[f64; 6]; N_FIELD_BASIS],
+    inertial_q: Vec<f64>,
+    inertial_qd: Vec<f64>,
+    inertial_qdd: Vec<f64>,
+    aero_weight: Vec<f64>,
+    aero_point: Vec<Vector3<f64>>,
+    aero_disp: Vec<f64>,
+    tip: Vec<f64>,
+    station_disp: Vec<f64>,
+    station_rot: Vec<f64>,
+}
+
+/// Rows (each n long, row-major) times Φ (n × m, column-major): the same rows, m long.
+fn project(rows: &[f64], n: usize, phi: &[f64], m: usize) -> Vec<f64> {
+    let count = rows.len() / n;
+    let mut out = vec![0.0; count * m];
+    for r in 0..count {
+        let row = &rows[r * n..(r + 1) * n];
+        for j in 0..m {
+            out[r * m + j] = dot(row, &phi[j * n..(j + 1) * n]);
+        }
+    }
+    out
+}
+
+impl OutputMap {
+    /// Maps of the nodal coordinates q (length n).
+    pub fn new(model: &FfrModel, aero: &AeroModel) -> OutputMap {
+        let n = model.n;
+        let inertial = model.inertial_maps();
+        let (aero_weight, aero_point, aero_disp) = aero.resultant_maps();
+        let (station_disp, station_rot) = aero.motion_maps();
+        let tipnode = model.mesh.nodes.len() - 1;
+        let mut tip = vec![0.0; 6 * n];
+        for d in 0..6 {
+            if let Some(i) = model.dof[6 * tipnode + d] {
+                tip[d * n + i] = 1.0;
+            }
+        }
+        OutputMap {
+            m: n,
+            stations: aero.station_count(),
+            zeroth: inertial.zeroth,
+            inertial_q: inertial.q,
+            inertial_qd: inertial.qd,
+            inertial_qdd: inertial.qdd,
+            aero_weight,
+            aero_point,
+            aero_disp,
+            tip,
+            station_disp,
+            station_rot,
+        }
+    }
+
+    /// The same maps for modal coordinates η with q = Φη, Φ (n × m) stored column by column.
+    pub fn projected(&self, phi: &[f64], m: usize) -> OutputMap {
+        let n = self.m;
+        let p = |rows: &[f64]| project(rows, n, phi, m);
+        OutputMap {
+            m,
+            stations: self.stations,
+            zeroth: self.zeroth,
+            inertial_q: p(&self.inertial_q),
+            inertial_qd: p(&self.inertial_qd),
+            inertial_qdd: p(&self.inertial_qdd),
+            aero_weight: self.aero_weight.clone(),
+            aero_point: self.aero_point.clone(),
+            aero_disp: p(&self.aero_disp),
+            tip: p(&self.tip),
+            station_disp: p(&self.station_disp),
+            station_rot: p(&self.station_rot),
+        }
+    }
+
+    /// Evaluates every output for the hub motion, the packed station loads
+    /// [f₁; m₁; …] and the coordinates x, ẋ, ẍ (no allocation).
+    pub fn evaluate(&self, motion: &HubMotion, loads: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut Outputs) {
+        let m = self.m;
+        let row = |maps: &[f64], r: usize, y: &[f64]| dot(&maps[r * m..(r + 1) * m], y);
+        let vec3 = |maps: &[f64], r0: usize, y: &[f64]| Vector3::new(row(maps, r0, y), row(maps, r0 + 1, y), row(maps, r0 + 2, y));
+        // inertial resultant [force; moment]
+        let mut inertial = [0.0; 6];
+        let c = super::ffr::field_coefficients(motion);
+        for (b, cb) in c.iter().enumerate() {
+            if *cb != 0.0 {
+                for (r, acc) in inertial.iter_mut().enumerate() {
+                    *acc += cb * (self.zeroth[b][r] + row(&self.inertial_q, 6 * b + r, x));
+                }
+            }
+        }
+        for k in 0..3 {
+            let wk = motion.omega[k];
+            if wk != 0.0 {
+                for (r, acc) in inertial.iter_mut().enumerate() {
+                    *acc += wk * row(&self.inertial_qd, 6 * k + r, v);
+                }
+            }
+        }
+        for (r, acc) in inertial.iter_mut().enumerate() {
+            *acc += row(&self.inertial_qdd, r, a);
+        }
+        // aero resultant
+        let (mut fe, mut me) = (Vector3::zeros(), Vector3::zeros());
+        for j in 0..self.stations {
+            let f = Vector3::new(loads[6 * j], loads[6 * j + 1], loads[6 * j + 2]);
+            let mj = Vector3::new(loads[6 * j + 3], loads[6 * j + 4], loads[6 * j + 5]);
+            if f == Vector3::zeros() && mj == Vector3::zeros() {
+                continue;
+            }
+            let w = self.aero_weight[j];
+            fe += w * f;
+            me += (self.aero_point[j] + vec3(&self.aero_disp, 3 * j, x)).cross(&f) + w * mj;
+        }
+        out.root_force = fe - Vector3::new(inertial[0], inertial[1], inertial[2]);
+        out.root_moment = me - Vector3::new(inertial[3], inertial[4], inertial[5]);
+        out.tip_disp = vec3(&self.tip, 0, x);
+        out.tip_rot = vec3(&self.tip, 3, x);
+        for j in 0..self.stations {
+            out.aero_disp[j] = vec3(&self.station_disp, 3 * j, x);
+            out.aero_vel[j] = vec3(&self.station_disp, 3 * j, v);
+            out.aero_rot[j] = vec3(&self.station_rot, 3 * j, x);
+        }
+    }
+}
