@@ -16,7 +16,8 @@
 //! path.
 
 use super::band::{dot, Band, BandLu};
-use faer::{Mat, Side};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, ColMut, ColRef, Mat, Par, Side};
 
 /// Relative residual ‖K⁻¹M φ − θ φ‖_M / θ below which a Ritz pair counts as converged.
 const TOLERANCE: f64 = 1e-10;
@@ -44,14 +45,44 @@ fn start_vector(n: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
-/// Removes the components along the M-orthonormal `q` from `w` (one classical Gram–Schmidt
-/// pass after the three-term recurrence), `mq` holding M q. Should orthogonality still be
-/// lost, the spurious copies of converged values it creates fail the Sturm count and the
-/// dense solver answers.
-fn orthogonalise(w: &mut [f64], q: &[Vec<f64>], mq: &[Vec<f64>]) {
-    for (qi, mqi) in q.iter().zip(mq) {
-        let c = dot(mqi, w);
-        w.iter_mut().zip(qi).for_each(|(x, y)| *x -= c * y);
+/// The Lanczos vectors q and their mass-weighted copies M q as the first `len` columns of two
+/// n × n matrices, so that Gram–Schmidt runs as two matrix–vector products.
+struct Basis {
+    q: Mat<f64>,
+    mq: Mat<f64>,
+    len: usize,
+    coef: Mat<f64>,
+}
+
+impl Basis {
+    fn new(n: usize) -> Basis {
+        Basis { q: Mat::zeros(n, n), mq: Mat::zeros(n, n), len: 0, coef: Mat::zeros(n, 1) }
+    }
+    fn push(&mut self, v: &[f64], mv: &[f64]) {
+        let j = self.len;
+        for (r, (x, y)) in v.iter().zip(mv).enumerate() {
+            self.q[(r, j)] = *x;
+            self.mq[(r, j)] = *y;
+        }
+        self.len += 1;
+    }
+    fn col(&self, j: usize) -> &[f64] {
+        self.q.col(j).try_as_col_major().expect("contiguous column").as_slice()
+    }
+    fn mcol(&self, j: usize) -> &[f64] {
+        self.mq.col(j).try_as_col_major().expect("contiguous column").as_slice()
+    }
+    /// Removes the components along every q from `w` (one classical Gram–Schmidt pass: c =
+    /// (MQ)ᵀ w, w −= Q c). Should orthogonality still be lost, the spurious copies of
+    /// converged values it creates fail the Sturm count and the dense solver answers.
+    fn orthogonalise(&mut self, w: &mut [f64]) {
+        let k = self.len;
+        if k == 0 {
+            return;
+        }
+        let mut c = self.coef.subrows_mut(0, k);
+        matmul(c.as_mut(), Accum::Replace, self.mq.subcols(0, k).transpose(), ColRef::from_slice(w).as_mat(), 1.0, Par::Seq);
+        matmul(ColMut::from_slice_mut(w).as_mat_mut(), Accum::Add, self.q.subcols(0, k), c.as_ref(), -1.0, Par::Seq);
     }
 }
 
@@ -70,19 +101,19 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
     if k_factor.negative_pivots() > 0 {
         return None;
     }
-    let mut q: Vec<Vec<f64>> = Vec::new();
-    let mut mq: Vec<Vec<f64>> = Vec::new();
+    let mut basis = Basis::new(n);
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
     let mut w = vec![0.0; n];
     let mut mw = vec![0.0; n];
     // a new M-normalised direction orthogonal to the Krylov space so far
-    let fresh = |seed: u64, q: &[Vec<f64>], mq: &[Vec<f64>], k_factor: &BandLu| -> Option<(Vec<f64>, Vec<f64>)> {
+    let fresh = |seed: u64, basis: &mut Basis, k_factor: &BandLu| -> Option<()> {
         let r = start_vector(n, seed);
         let mut v = vec![0.0; n];
         m.mul_vec(&r, &mut v);
         k_factor.solve(&mut v); // one application damps the stiff components
-        orthogonalise(&mut v, q, mq);
+        basis.orthogonalise(&mut v);
+        basis.orthogonalise(&mut v);
         let mut mv = vec![0.0; n];
         m.mul_vec(&v, &mut mv);
         let norm = dot(&v, &mv).sqrt();
@@ -91,32 +122,30 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
         }
         v.iter_mut().for_each(|x| *x /= norm);
         mv.iter_mut().for_each(|x| *x /= norm);
-        Some((v, mv))
+        basis.push(&v, &mv);
+        Some(())
     };
-    let (v0, mv0) = fresh(0, &q, &mq, &k_factor)?;
-    q.push(v0);
-    mq.push(mv0);
+    fresh(0, &mut basis, &k_factor)?;
     // a failed convergence check costs more than a few extra steps: start late
     let mut check_at = (2 * target).min(n);
     let mut seed = 1u64;
     loop {
-        let j = q.len() - 1;
-        w.copy_from_slice(&mq[j]);
+        let j = basis.len - 1;
+        w.copy_from_slice(basis.mcol(j));
         k_factor.solve(&mut w);
-        let a = dot(&mq[j], &w);
-        w.iter_mut().zip(&q[j]).for_each(|(x, y)| *x -= a * y);
+        let a = dot(basis.mcol(j), &w);
+        w.iter_mut().zip(basis.col(j)).for_each(|(x, y)| *x -= a * y);
         if j > 0 {
             let b = beta[j - 1];
-            w.iter_mut().zip(&q[j - 1]).for_each(|(x, y)| *x -= b * y);
+            w.iter_mut().zip(basis.col(j - 1)).for_each(|(x, y)| *x -= b * y);
         }
-        orthogonalise(&mut w, &q, &mq);
+        basis.orthogonalise(&mut w);
         m.mul_vec(&w, &mut mw);
         let b = dot(&w, &mw).max(0.0).sqrt();
         alpha.push(a);
-        let steps = q.len();
+        let steps = basis.len;
         if steps >= check_at || steps == n {
-            let rr = ritz(&alpha, &beta, b, &q, target, steps == n);
-            if let Some(found) = rr {
+            if let Some(found) = ritz(&alpha, &beta, b, &basis, target, steps == n) {
                 return sturm_confirmed(k, m, found, k_factor);
             }
             if steps == n {
@@ -128,15 +157,12 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
         if b > 1e-13 * theta_scale {
             w.iter_mut().for_each(|x| *x /= b);
             mw.iter_mut().for_each(|x| *x /= b);
-            q.push(w.clone());
-            mq.push(mw.clone());
+            basis.push(&w, &mw);
             beta.push(b);
         } else {
             // invariant subspace found: continue in the orthogonal complement
-            let (v, mv) = fresh(seed, &q, &mq, &k_factor)?;
+            fresh(seed, &mut basis, &k_factor)?;
             seed += 1;
-            q.push(v);
-            mq.push(mv);
             beta.push(0.0);
         }
     }
@@ -144,7 +170,7 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
 
 /// Converged Ritz pairs: (λ ascending incl. one beyond the target, vectors of the first
 /// `target`), or `None` if any of the first `target` residuals is too large.
-fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, q: &[Vec<f64>], target: usize, exhausted: bool) -> Option<(Vec<f64>, Mat<f64>)> {
+fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, basis: &Basis, target: usize, exhausted: bool) -> Option<(Vec<f64>, Mat<f64>)> {
     let k = alpha.len();
     let t = Mat::from_fn(k, k, |i, j| {
         if i == j {
@@ -173,10 +199,8 @@ fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, q: &[Vec<f64>], target: usize,
         }
     }
     let lam: Vec<f64> = (0..=target.min(k - 1)).map(|i| 1.0 / s[pick(i)]).collect();
-    let n = q[0].len();
-    let qm = Mat::<f64>::from_fn(n, k, |r, j| q[j][r]);
     let us = Mat::<f64>::from_fn(k, target, |j, c| u[(j, pick(c))]);
-    Some((lam, &qm * &us))
+    Some((lam, basis.q.subcols(0, k) * &us))
 }
 
 /// Places σ in the wider of the gaps after mode `count` − 1 and `count`, and accepts the
