@@ -321,33 +321,40 @@ impl FfrModel {
         }
     }
 
-    /// Resultant body force of basis field `f` on everything outboard of local coordinate σ
-    /// of element e: the elements beyond it (`suffix`), its own mass over [σ, 1] and the
-    /// concentrated masses in between.
-    fn outboard_force(&self, f: &Field, e: usize, sigma: f64, suffix: &[Vector3<f64>], pm_forces: &[(f64, Vector3<f64>)]) -> Vector3<f64> {
-        let el = &self.mesh.elements[e];
-        let mut force = suffix[e + 1];
-        let l = el.length * (1.0 - sigma);
-        for (g, w) in GAUSS {
-            let sg = sigma + g * (1.0 - sigma);
-            let s = el.arc(sg);
-            let sec = self.mesh.section_at(s);
-            let fr = el.frame(sec.twist);
-            let c = sec.cg[0] * fr.column(1) + sec.cg[1] * fr.column(2);
-            let mp = MassPoint { r: el.point(sg), m: sec.mass, c, j: Matrix3::zeros() };
-            force += w * l * mp.body_force(f);
-        }
-        let s_here = el.arc(sigma);
-        for (s, pf) in pm_forces {
-            if *s > s_here && *s <= el.s[1] {
-                force += pf;
-            }
-        }
-        force
-    }
-
     fn assemble_geometric(&mut self, proj: Projection) {
         let ne = self.mesh.elements.len();
+        // Field-independent geometry, computed once for the 12 basis fields:
+        // - per element and axial-force sampling point σ_g, the mass points of the element's
+        //   own part outboard of σ_g, [σ_g, 1], with their quadrature weights;
+        // - per element, the geometric stiffness of a unit axial force at each σ_g in the
+        //   root frame (the element matrix is linear in the four sampled forces);
+        // - per element, its mass samples (for K_θ).
+        let mut outboard: Vec<[Vec<(f64, MassPoint)>; 4]> = Vec::with_capacity(ne);
+        let mut unit: Vec<[element::Mat12; 4]> = Vec::with_capacity(ne);
+        for el in &self.mesh.elements {
+            outboard.push(GAUSS.map(|(sigma, _)| {
+                let l = el.length * (1.0 - sigma);
+                GAUSS
+                    .iter()
+                    .map(|(g, w)| {
+                        let sg = sigma + g * (1.0 - sigma);
+                        let sec = self.mesh.section_at(el.arc(sg));
+                        let fr = el.frame(sec.twist);
+                        let c = sec.cg[0] * fr.column(1) + sec.cg[1] * fr.column(2);
+                        (w * l, MassPoint { r: el.point(sg), m: sec.mass, c, j: Matrix3::zeros() })
+                    })
+                    .collect()
+            }));
+            let tt: [f64; 4] = GAUSS.map(|(sig, _)| self.mesh.section_at(el.arc(sig)).tension_torsion);
+            unit.push(std::array::from_fn(|g| {
+                let nk: [(f64, f64); 4] = std::array::from_fn(|i| (if i == g { 1.0 } else { 0.0 }, tt[i]));
+                element::matrix_global(&element::geometric_local(el.length, &nk), &el.frame0)
+            }));
+        }
+        let mut by_element: Vec<Vec<usize>> = vec![Vec::new(); ne];
+        for (i, smp) in self.samples.iter().enumerate() {
+            by_element[smp.element].push(i);
+        }
         for k in 0..N_FIELD_BASIS {
             let f = Field::basis(k);
             // body force of each element's distributed mass, and of the point masses
@@ -371,14 +378,25 @@ impl FfrModel {
             for e in 0..ne {
                 let el = &self.mesh.elements[e];
                 let t = el.frame0.column(0).into_owned();
-                let nk: [(f64, f64); 4] = GAUSS.map(|(sig, _)| {
-                    let n = t.dot(&self.outboard_force(&f, e, sig, &suffix, &pm_forces));
-                    (n, self.mesh.section_at(el.arc(sig)).tension_torsion)
-                });
-                let kl = element::geometric_local(el.length, &nk);
-                let mut kg = element::matrix_global(&kl, &el.frame0);
+                let mut kg = element::Mat12::zeros();
+                for (g, (sigma, _)) in GAUSS.iter().enumerate() {
+                    // resultant body force on everything outboard of σ_g: the elements beyond
+                    // this one, its own mass over [σ_g, 1] and the point masses in between
+                    let mut force = suffix[e + 1];
+                    for (w, mp) in &outboard[e][g] {
+                        force += *w * mp.body_force(&f);
+                    }
+                    let s_here = el.arc(*sigma);
+                    for (s, pf) in &pm_forces {
+                        if *s > s_here && *s <= el.s[1] {
+                            force += pf;
+                        }
+                    }
+                    kg += t.dot(&force) * unit[e][g];
+                }
                 if proj == Projection::Complemented {
-                    for smp in self.samples.iter().filter(|s| s.element == e) {
+                    for &i in &by_element[e] {
+                        let smp = &self.samples[i];
                         let sr = smp.shape.fixed_view::<3, 12>(3, 0).into_owned();
                         kg += sr.transpose() * smp.mp.k_theta(&f) * sr * smp.weight;
                     }
