@@ -46,8 +46,10 @@ fn run(modal: bool, modes: i32) -> f64 {
 }
 
 fn main() {
-    println!("FMU computation (fmi2SetReal + fmi2DoStep + fmi2GetReal, 10 ms communication step, 1 ms internal step):");
-    println!("  nodal, 20 elements: {:.0}x faster than real time", run(false, 20));
-    println!("  modal, 10 modes:    {:.0}x faster than real time", run(true, 10));
-    println!("  modal, 20 modes:    {:.0}x faster than real time", run(true, 20));
+    println!("FMU computation (fmi2SetReal + fmi2DoStep + fmi2GetReal, 10 ms communication step, 1 ms internal step), 5 runs, times faster than real time (min / median / max):");
+    for (label, modal, modes) in [("nodal, 20 elements", false, 20), ("modal, 10 modes", true, 10), ("modal, 20 modes", true, 20)] {
+        let mut r: Vec<f64> = (0..5).map(|_| run(modal, modes)).collect();
+        r.sort_by(|a, b| a.total_cmp(b));
+        println!("  {label}: {:.0} / {:.0} / {:.0}", r[0], r[2], r[4]);
+    }
 }

@@ -69,20 +69,43 @@ def main():
     print("| Campbell, Wright deck, 13 speeds x 10 modes, 20 elements | %.1f / %.1f / %.1f ms | pyBModes %.0f / %.0f / %.0f ms | %.1fx faster |" % (
         1e3 * ours[0], 1e3 * ours[1], 1e3 * ours[2], 1e3 * py[0], 1e3 * py[1], 1e3 * py[2], py[1] / ours[1]))
     print("| first 6 frequencies, every speed, same deck and mesh | max difference %.2e relative to pyBModes (ours includes Coriolis coupling and rotary inertia, pyBModes neither) | | |" % worst)
-    # the FMU under fmpy: wall time per simulated second
+    # the FMU under fmpy: wall time per simulated second, and the share of it spent inside
+    # the FMU's C functions (timed around every call fmpy makes to doStep/setReal/getReal;
+    # includes ctypes' own marshalling, so it is an upper bound of the FMU's share)
     import fmpy
+    from fmpy.fmi2 import FMU2Slave
     fmu = os.path.join(ROOT, "target", "fmu", "ffr_blade.fmu")
+    md = fmpy.read_model_description(fmu)
+    unzipped = fmpy.extract(fmu)
+    stop, h = 10.0, 0.01
     for label, sv in (("nodal, 20 elements", {}), ("modal, 10 modes", {"solver.modal": True, "solver.modes": 10})):
-        t = np.array([0.0, 2.0])
+        t = np.array([0.0, stop])
         u = np.array([(x, 44.4) for x in t], dtype=[("time", float), ("hub.omega[3]", float)])
-        walls = []
+        walls, inside = [], []
         for _ in range(3):
+            inst = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
+            inst.instantiate()
+            spent = [0.0]
+            for name in ("doStep", "setReal", "getReal"):
+                call = getattr(inst, name)
+
+                def timed_call(*a, _call=call, **k):
+                    t1 = time.perf_counter()
+                    r = _call(*a, **k)
+                    spent[0] += time.perf_counter() - t1
+                    return r
+                setattr(inst, name, timed_call)
             t0 = time.perf_counter()
             with contextlib.redirect_stdout(io.StringIO()):  # fmpy warns about inputs left at 0
-                fmpy.simulate_fmu(fmu, stop_time=2.0, output_interval=0.01, input=u, start_values=sv, output=["root.force[1]", "tip.disp[3]"])
+                fmpy.simulate_fmu(fmu, stop_time=stop, output_interval=h, input=u, start_values=sv, output=["root.force[1]", "tip.disp[3]"], fmu_instance=inst, model_description=md)
             walls.append(time.perf_counter() - t0)
-        w = statistics.median(walls) / 2.0
-        print("| FMU under fmpy, %s, 10 ms communication step | %.3f s wall per simulated s | | %.0fx faster than real time |" % (label, w, 1 / w))
+            inside.append(spent[0])
+            inst.freeInstance()
+        w = statistics.median(walls)
+        share = statistics.median(inside) / w
+        steps = stop / h
+        print("| FMU under fmpy, %s, 10 ms communication step | %.3f s wall per simulated s (%.0f us per step, %.0f us of it in fmpy) | FMU calls %.0f %% of the wall time | %.0fx faster than real time |" % (
+            label, w / stop, 1e6 * w / steps, 1e6 * (w - statistics.median(inside)) / steps, 100 * share, stop / w))
     out = subprocess.run([os.path.join(ROOT, "target", "release", "examples", "fmu_speed")], capture_output=True, text=True, check=True).stdout
     for line in out.strip().splitlines()[1:]:
         print("| FMU's own computation (C API in-process): %s | | | |" % line.strip())
