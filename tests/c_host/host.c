@@ -124,10 +124,14 @@ int main(int argc, char **argv) {
     CHECK(getReal(c, NULL, 1, &v) == fmi2Error, "NULL value references");
     fmi2String s = NULL;
     CHECK(getString(c, NULL, 0, &s) == fmi2Error, "getString before initialisation");
-    CHECK(cancel(c) == fmi2Error, "cancel (nothing pending)");
+    /* fmi2CancelStep is allowed only while an asynchronous step is pending (never, here):
+       an illegal call sequence, which leaves the state as it was */
+    CHECK(cancel(c) == fmi2Error, "cancel (no step pending)");
+    CHECK(setup(c, 0, 0, 0.0, 0, 0) == fmi2OK && enterInit(c) == fmi2OK, "an illegal call sequence leaves the state");
+    CHECK(setReal(c, &unknown, 1, &w) == fmi2Error, "unknown value reference in initialisation");
     /* an error terminates the instance (as the Reference FMUs do): reset to go on */
-    CHECK(setup(c, 0, 0, 0.0, 0, 0) == fmi2Error, "terminated after an error");
-    CHECK(reset(c) == fmi2OK, "reset after cancel");
+    CHECK(exitInit(c) == fmi2Error, "terminated after an error");
+    CHECK(reset(c) == fmi2OK, "reset after the error");
 
     /* a run with state save/restore */
     CHECK(setup(c, 0, 0, 0.0, 0, 0) == fmi2OK && enterInit(c) == fmi2OK, "setup 3");
