@@ -1659,6 +1659,54 @@ fn g_recovery() -> Vec<Case> {
     if !st.is_null() {
         unsafe { fmi2FreeFMUstate(f.c, &mut st) };
     }
+    // the same on an instance without a simulator yet: bytes of a stepped modal instance
+    // whose modes field says one more mode than its vectors have. The model builds, the
+    // vectors do not fit: refused, and no simulator of the refused model may stay behind
+    // (the outputs read afterwards are those of an instance that never had one)
+    let src = make(St::IM, false);
+    unsafe {
+        req("modal", fmi2SetBoolean(src.c, &VR_MODAL, 1, &1), fmi2OK, &src);
+        req("modes", fmi2SetInteger(src.c, &VR_MODES, 1, &7), fmi2OK, &src);
+        req("exit", fmi2ExitInitializationMode(src.c), fmi2OK, &src);
+        req("omega", src.set_real(VR_HUB_OMEGA + 2, 30.0), fmi2OK, &src);
+        req("step", fmi2DoStep(src.c, 0.0, 1e-3, 0), fmi2OK, &src);
+    }
+    let mut bytes = snapshot(&src);
+    bytes[diff[1]] = 8;
+    fix_checksum(&mut bytes);
+    let fresh = make(St::I, true);
+    let m = fresh.mark();
+    let mut st: fmi2FMUstate = null_mut();
+    let sd = unsafe { fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut st) };
+    let (refused_by, s2) = if sd == fmi2OK { ("fmi2SetFMUstate", unsafe { fmi2SetFMUstate(fresh.c, st) }) } else { ("fmi2DeSerializeFMUstate", sd) };
+    let lines = fresh.since(m);
+    let mut problems = vec![];
+    if s2 != fmi2Error {
+        problems.push(format!("{refused_by} returned {}, expected Error", sname(s2)));
+    }
+    check_log(&lines, s2, fresh.logging, &["coordinates".to_string()], &mut problems);
+    // reference: an instance that never had a simulator, terminated by an unrelated error
+    let reference = make(St::I, false);
+    req("NaN input", reference.set_real(VR_HUB_OMEGA, f64::NAN), fmi2Error, &reference);
+    let (a, b) = (fresh.get_real(VR_TIP_DISP + 2), reference.get_real(VR_TIP_DISP + 2));
+    let mut modal_after = -1;
+    unsafe { fmi2GetBoolean(fresh.c, &VR_MODAL, 1, &mut modal_after) };
+    if a != b || modal_after != 0 {
+        problems.push(format!("half applied: modal = {modal_after}, tip displacement {a:?} (an instance without a model: {b:?})"));
+    }
+    out.push(Case {
+        func: "fmi2SetFMUstate".into(),
+        class: Class::StateData,
+        desc: "state bytes whose vectors do not fit the model they name, on an instance without a simulator".into(),
+        expected: "Error".into(),
+        observed: format!("{} ({refused_by})", sname(s2)),
+        log: first_line(&lines),
+        problems,
+        deviation: None,
+    });
+    if !st.is_null() {
+        unsafe { fmi2FreeFMUstate(fresh.c, &mut st) };
+    }
     out.push(check(&f, "fmi2SetFMUstate", Class::Recovery, "restore a saved state after refused model-less state bytes", Want::ok("StepComplete"), || unsafe { fmi2SetFMUstate(f.c, good) }));
     let mut case = check(&f, "fmi2DoStep", Class::Recovery, "step after restoring, after refused model-less state bytes", Want::ok("StepComplete"), || unsafe { fmi2DoStep(f.c, 1e-3, 1e-3, 0) });
     let g = make(St::SC, false);

@@ -185,28 +185,43 @@ impl Instance {
         Ok(())
     }
 
-    fn options(&self) -> DynamicsOptions {
-        let p = &self.params;
+    fn options(params: &Params, nominal_speed: f64) -> DynamicsOptions {
+        let p = params;
         DynamicsOptions {
             rho_inf: p.rho_inf,
             h_max: p.h_max,
-            form: if p.modal { Form::Modal { modes: p.modes, reference_speed: self.fmu.blade.rotor.nominal_speed } } else { Form::Nodal },
+            form: if p.modal { Form::Modal { modes: p.modes, reference_speed: nominal_speed } } else { Form::Nodal },
             initial: p.initial,
             model: ModelOptions { projection: p.projection, geometric_stiffness: true },
         }
     }
 
+    /// A simulator of this FMU's blade for `params` (the instance is not touched).
+    fn build_sim(&self, params: &Params) -> R<Simulator> {
+        let mut blade = self.fmu.blade.clone();
+        blade.damping = match blade.damping {
+            Damping::None => Damping::None,
+            Damping::StiffnessProportional { beta } => Damping::StiffnessProportional { beta: beta * params.damping_scale },
+            Damping::Modal { ratio } => Damping::Modal { ratio: ratio * params.damping_scale },
+        };
+        Simulator::new(&blade, Self::options(params, blade.rotor.nominal_speed)).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
+    }
+
     fn fill_inputs(&mut self) {
-        let v = &self.inputs;
-        let m = &mut self.io_in.motion;
+        Self::inputs_from(&self.inputs, &mut self.io_in);
+    }
+
+    /// The simulator's inputs from the input variables `v` (hub motion, then 6 per station).
+    fn inputs_from(v: &[f64], io: &mut Inputs) {
+        let m = &mut io.motion;
         m.omega = Vector3::new(v[0], v[1], v[2]);
         m.omega_dot = Vector3::new(v[3], v[4], v[5]);
         m.acc = Vector3::new(v[6], v[7], v[8]);
         m.gravity = Vector3::new(v[9], v[10], v[11]);
-        for j in 0..self.io_in.aero_force.len() {
+        for j in 0..io.aero_force.len() {
             let b = HUB_INPUTS + 6 * j;
-            self.io_in.aero_force[j] = Vector3::new(v[b], v[b + 1], v[b + 2]);
-            self.io_in.aero_moment[j] = Vector3::new(v[b + 3], v[b + 4], v[b + 5]);
+            io.aero_force[j] = Vector3::new(v[b], v[b + 1], v[b + 2]);
+            io.aero_moment[j] = Vector3::new(v[b + 3], v[b + 4], v[b + 5]);
         }
     }
 
@@ -214,13 +229,7 @@ impl Instance {
     /// current inputs while in initialisation.
     fn ensure_sim(&mut self) -> R<()> {
         if self.sim.is_none() || self.sim_params != Some(self.params) {
-            let mut blade = self.fmu.blade.clone();
-            blade.damping = match blade.damping {
-                Damping::None => Damping::None,
-                Damping::StiffnessProportional { beta } => Damping::StiffnessProportional { beta: beta * self.params.damping_scale },
-                Damping::Modal { ratio } => Damping::Modal { ratio: ratio * self.params.damping_scale },
-            };
-            let sim = Simulator::new(&blade, self.options()).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))?;
+            let sim = self.build_sim(&self.params)?;
             self.sim = Some(sim);
             self.sim_params = Some(self.params);
             self.sim_initialised = false;
@@ -463,52 +472,49 @@ impl Instance {
     /// Restores a serialised state.
     pub fn restore(&mut self, bytes: &[u8]) -> R<()> {
         let s = super::state::decode(bytes, self)?;
-        // Well-formed bytes can still fail to apply (a model that cannot be built with the
-        // stored parameters): then everything is put back as it was, so nothing is lost.
-        let before = (self.params, self.start_time, self.inputs.clone(), self.time, self.state, self.sim_params, self.sim_initialised, self.outputs_valid);
-        let sim_before = self.sim.as_ref().filter(|_| self.sim_initialised).map(|sim| {
-            let (x, v, a) = sim.state();
-            (x.to_vec(), v.to_vec(), a.to_vec())
-        });
-        let kept_sim = if self.sim_params != Some(s.params) { self.sim.take() } else { None };
-        let result = self.apply_restored(s);
-        if result.is_err() {
-            (self.params, self.start_time, self.time, self.state, self.sim_params, self.sim_initialised, self.outputs_valid) = (before.0, before.1, before.3, before.4, before.5, before.6, before.7);
-            self.inputs = before.2;
-            if kept_sim.is_some() {
-                self.sim = kept_sim;
+        // Everything that can fail is done or checked before the instance changes, so bytes
+        // that cannot be applied (a model that cannot be built with the stored parameters,
+        // vectors that do not fit it, inputs it refuses) leave it exactly as it was.
+        let mut io = self.io_in.clone();
+        Self::inputs_from(&s.inputs, &mut io);
+        // Some(None): keep the current simulator (same parameters); Some(Some(new)): replace it
+        let replacement: Option<Option<Simulator>> = match &s.sim {
+            None => None,
+            Some((x, v, a)) => {
+                let built = if self.sim.is_some() && self.sim_params == Some(s.params) { None } else { Some(self.build_sim(&s.params)?) };
+                let coordinates = built.as_ref().or(self.sim.as_ref()).map(|sim| sim.coordinates()).unwrap_or(0);
+                if x.len() != coordinates || v.len() != coordinates || a.len() != coordinates {
+                    return Err(Failure::error(format!("the state has {} coordinates, this instance's model {coordinates}", x.len())));
+                }
+                if !x.iter().chain(v).chain(a).all(|z| z.is_finite()) || !s.time.is_finite() {
+                    return Err(Failure::error("the state is not finite"));
+                }
+                io.check().map_err(|e| Failure::error(e.to_string()))?;
+                Some(built)
             }
-            self.fill_inputs();
-            if let (Some(sim), Some((x, v, a))) = (self.sim.as_mut(), sim_before) {
-                // the same model and vectors it had a moment ago: cannot fail
-                let _ = sim.set_inputs(&self.io_in);
-                let _ = sim.set_state(self.time, &x, &v, &a);
-            }
-        }
-        result
-    }
-
-    fn apply_restored(&mut self, s: super::state::Decoded) -> R<()> {
+        };
         self.params = s.params;
         self.start_time = s.start_time;
         self.inputs.copy_from_slice(&s.inputs);
         self.outputs_valid = false;
-        match s.sim {
-            None => {
+        match (replacement, &s.sim) {
+            (Some(built), Some((x, v, a))) => {
+                if let Some(sim) = built {
+                    self.sim = Some(sim);
+                    self.sim_params = Some(self.params);
+                }
+                self.fill_inputs();
+                if let Some(sim) = self.sim.as_mut() {
+                    // checked above: neither can fail
+                    sim.set_inputs(&self.io_in).map_err(|e| Failure::error(e.to_string()))?;
+                    sim.set_state(s.time, x, v, a).map_err(|e| Failure::error(e.to_string()))?;
+                }
+                self.sim_initialised = true;
+            }
+            _ => {
                 self.sim = None;
                 self.sim_params = None;
                 self.sim_initialised = false;
-            }
-            Some((x, v, a)) => {
-                self.sim_initialised = false;
-                self.ensure_sim()?;
-                self.fill_inputs();
-                let sim = self.sim.as_mut().ok_or_else(|| Failure::error("no simulator"))?;
-                if x.len() != sim.coordinates() {
-                    return Err(Failure::error("the state does not fit this instance's model"));
-                }
-                sim.set_inputs(&self.io_in).map_err(|e| Failure::error(e.to_string()))?;
-                sim.set_state(s.time, &x, &v, &a).map_err(|e| Failure::error(e.to_string()))?;
             }
         }
         self.time = s.time;

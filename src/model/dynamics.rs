@@ -99,7 +99,8 @@ impl Inputs {
         self.aero_moment.copy_from_slice(&o.aero_moment);
     }
 
-    fn check(&self) -> Result<(), DynamicsError> {
+    /// Refuses non-finite hub motion or loads.
+    pub fn check(&self) -> Result<(), DynamicsError> {
         let m = &self.motion;
         for (name, v) in [("hub.omega", m.omega), ("hub.omega_dot", m.omega_dot), ("hub.acc", m.acc), ("hub.gravity", m.gravity)] {
             if !v.iter().all(|x| x.is_finite()) {
