@@ -159,6 +159,8 @@ pub struct BandLu {
     lu: Band,
     /// 1 / pivot (back substitution multiplies instead of dividing)
     inv_pivot: Vec<f64>,
+    /// Largest |diagonal entry| of the factorised matrix.
+    scale: f64,
 }
 
 /// A pivot of the band LU was (nearly) zero: the iteration matrix is singular.
@@ -172,7 +174,7 @@ pub struct SingularPivot {
 impl BandLu {
     /// Storage for an n × n factorisation with half bandwidth kd.
     pub fn new(n: usize, kd: usize) -> BandLu {
-        BandLu { lu: Band::zeros(n, kd), inv_pivot: vec![0.0; n] }
+        BandLu { lu: Band::zeros(n, kd), inv_pivot: vec![0.0; n], scale: 0.0 }
     }
     /// Factorises `a` into this storage (no allocation).
     pub fn factor(&mut self, a: &Band) -> Result<(), SingularPivot> {
@@ -184,6 +186,7 @@ impl BandLu {
         for i in 0..n {
             scale = scale.max(self.lu.data[i * w + kd].abs());
         }
+        self.scale = scale;
         for k in 0..n {
             let piv = self.lu.data[k * w + kd];
             if !(piv.abs() > 1e-13 * scale) || !piv.is_finite() {
@@ -233,6 +236,15 @@ impl BandLu {
             }
             let r = self.inv_pivot[i];
             x[i * p..i * p + p].iter_mut().for_each(|a| *a *= r);
+        }
+    }
+    /// Smallest |pivot| relative to the largest |diagonal entry| of the matrix.
+    pub fn smallest_pivot(&self) -> f64 {
+        let big = self.inv_pivot.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+        if big > 0.0 && self.scale > 0.0 {
+            1.0 / (big * self.scale)
+        } else {
+            0.0
         }
     }
     /// Number of negative pivots. For a symmetric matrix this LU is LDLᵀ with D the pivots,

@@ -46,7 +46,7 @@ fn start_vector(n: usize, seed: u64) -> Vec<f64> {
 }
 
 /// The Lanczos vectors q and their mass-weighted copies M q as the first `len` columns of two
-/// n × n matrices, so that Gram–Schmidt runs as two matrix–vector products.
+/// n × `capacity` matrices, so that Gram–Schmidt runs as two matrix–vector products.
 struct Basis {
     q: Mat<f64>,
     mq: Mat<f64>,
@@ -55,8 +55,8 @@ struct Basis {
 }
 
 impl Basis {
-    fn new(n: usize) -> Basis {
-        Basis { q: Mat::zeros(n, n), mq: Mat::zeros(n, n), len: 0, coef: Mat::zeros(n, 1) }
+    fn new(n: usize, capacity: usize) -> Basis {
+        Basis { q: Mat::zeros(n, capacity), mq: Mat::zeros(n, capacity), len: 0, coef: Mat::zeros(capacity, 1) }
     }
     fn push(&mut self, v: &[f64], mv: &[f64]) {
         let j = self.len;
@@ -72,9 +72,8 @@ impl Basis {
     fn mcol(&self, j: usize) -> &[f64] {
         self.mq.col(j).try_as_col_major().expect("contiguous column").as_slice()
     }
-    /// Removes the components along every q from `w` (one classical Gram–Schmidt pass: c =
-    /// (MQ)ᵀ w, w −= Q c). Should orthogonality still be lost, the spurious copies of
-    /// converged values it creates fail the Sturm count and the dense solver answers.
+    /// Removes the components along every q from `w` (a classical Gram–Schmidt pass: c =
+    /// (MQ)ᵀ w, w −= Q c).
     fn orthogonalise(&mut self, w: &mut [f64]) {
         let k = self.len;
         if k == 0 {
@@ -101,7 +100,10 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
     if k_factor.negative_pivots() > 0 {
         return None;
     }
-    let mut basis = Basis::new(n);
+    // a Krylov space of 2·target usually suffices; one of 4·target + 16 that has not converged
+    // is left to the dense solver
+    let capacity = n.min(4 * target + 16);
+    let mut basis = Basis::new(n, capacity);
     let mut alpha: Vec<f64> = Vec::new();
     let mut beta: Vec<f64> = Vec::new();
     let mut w = vec![0.0; n];
@@ -127,8 +129,10 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
     };
     fresh(0, &mut basis, &k_factor)?;
     // a failed convergence check costs more than a few extra steps: start late
-    let mut check_at = (2 * target).min(n);
+    let mut check_at = (2 * target).min(capacity);
     let mut seed = 1u64;
+    // couplings β dropped at breakdowns (below 1e-13 θ_max): added to every residual
+    let mut dropped: f64 = 0.0;
     loop {
         let j = basis.len - 1;
         w.copy_from_slice(basis.mcol(j));
@@ -139,19 +143,27 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
             let b = beta[j - 1];
             w.iter_mut().zip(basis.col(j - 1)).for_each(|(x, y)| *x -= b * y);
         }
+        // One pass normally leaves only rounding-level components; where it removed most of
+        // the vector (Daniel–Gragg–Kaufman–Stewart: the norm fell below 1/√2), the rounding
+        // of the pass itself is no longer small against what is left, and a second pass
+        // restores orthogonality.
+        let before = dot(&w, &w);
         basis.orthogonalise(&mut w);
+        if dot(&w, &w) < 0.5 * before {
+            basis.orthogonalise(&mut w);
+        }
         m.mul_vec(&w, &mut mw);
         let b = dot(&w, &mw).max(0.0).sqrt();
         alpha.push(a);
         let steps = basis.len;
-        if steps >= check_at || steps == n {
-            if let Some(found) = ritz(&alpha, &beta, b, &basis, target, steps == n) {
+        if steps >= check_at || steps == capacity {
+            if let Some(found) = ritz(&alpha, &beta, b, dropped, &basis, target, steps == n) {
                 return sturm_confirmed(k, m, found, k_factor);
             }
-            if steps == n {
+            if steps == capacity {
                 return None;
             }
-            check_at = (steps + 4).min(n);
+            check_at = (steps + 4).min(capacity);
         }
         let theta_scale = alpha.iter().fold(0.0f64, |s, x| s.max(x.abs()));
         if b > 1e-13 * theta_scale {
@@ -164,13 +176,15 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
             fresh(seed, &mut basis, &k_factor)?;
             seed += 1;
             beta.push(0.0);
+            dropped = dropped.max(b);
         }
     }
 }
 
 /// Converged Ritz pairs: (λ ascending incl. one beyond the target, vectors of the first
-/// `target`), or `None` if any of the first `target` residuals is too large.
-fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, basis: &Basis, target: usize, exhausted: bool) -> Option<(Vec<f64>, Mat<f64>)> {
+/// `target`), or `None` if any of the first `target` residuals (β_next |s_last| plus the
+/// couplings `dropped` at breakdowns) is too large.
+fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, dropped: f64, basis: &Basis, target: usize, exhausted: bool) -> Option<(Vec<f64>, Mat<f64>)> {
     let k = alpha.len();
     let t = Mat::from_fn(k, k, |i, j| {
         if i == j {
@@ -193,7 +207,7 @@ fn ritz(alpha: &[f64], beta: &[f64], b_next: f64, basis: &Basis, target: usize, 
         if !(theta > 0.0) {
             return None;
         }
-        let residual = if exhausted { 0.0 } else { b_next * u[(k - 1, pick(i))].abs() };
+        let residual = dropped + if exhausted { 0.0 } else { b_next * u[(k - 1, pick(i))].abs() };
         if residual > TOLERANCE * theta {
             return None;
         }
@@ -219,10 +233,26 @@ fn sturm_confirmed(k: &Band, m: &Band, (lam, phi): (Vec<f64>, Mat<f64>), k_facto
     shifted.set_combination(&[(1.0, k), (-sigma, m)]);
     let mut f = BandLu::new(k.n(), k.kd());
     f.factor(&shifted).ok()?;
-    if f.negative_pivots() != cut {
+    // without pivoting the inertia of an indefinite matrix is only trustworthy when no pivot
+    // is small (no element growth); σ is mid-gap, so a small one means trouble
+    if f.smallest_pivot() < 1e-8 || f.negative_pivots() != cut {
         return None;
     }
     let phi = phi.subcols(0, count).to_owned();
+    // the callers rely on Φᵀ M Φ = I; a loss of orthogonality that slipped through shows here
+    let n = k.n();
+    let rows: Vec<f64> = (0..n * count).map(|i| phi[(i / count, i % count)]).collect();
+    let mut m_rows = vec![0.0; n * count];
+    m.mul_rows(&rows, &mut m_rows, count, false);
+    let gram = phi.transpose() * faer::MatRef::from_row_major_slice(&m_rows, n, count);
+    for i in 0..count {
+        for j in 0..count {
+            let target_value = if i == j { 1.0 } else { 0.0 };
+            if !((gram[(i, j)] - target_value).abs() <= 1e-8) {
+                return None;
+            }
+        }
+    }
     Some(LowestModes { lam: lam[..count].to_vec(), phi, k_factor })
 }
 
@@ -268,6 +298,10 @@ mod tests {
         assert!(sturm_confirmed(&k, &m, (missed, unit(8)), factor()).is_none());
         let complete: Vec<f64> = std::iter::once(1.0).chain((1..=8).map(|i| i as f64)).collect(); // 1, 1, 2, …, 8
         let ok = sturm_confirmed(&k, &m, (complete, unit(8)), factor()).expect("the complete list passes");
+        // and a basis that is not M-orthonormal is refused even with the right count
+        let skewed = Mat::<f64>::from_fn(n, 8, |r, c| if r == c { 1.0 } else if r == c + 1 && c == 2 { 1e-3 } else { 0.0 });
+        let complete2: Vec<f64> = std::iter::once(1.0).chain((1..=8).map(|i| i as f64)).collect();
+        assert!(sturm_confirmed(&k, &m, (complete2, skewed), factor()).is_none());
         assert_eq!(ok.lam, vec![1.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
     }
 
