@@ -166,7 +166,9 @@ impl FfrModel {
             model.assemble_geometric(proj);
         }
         model.damping = match blade.damping {
-            Damping::None => DampingMatrix::None,
+            // a zero coefficient is no damping: the modal analysis then takes the
+            // conservative path (and its smaller basis)
+            Damping::None | Damping::StiffnessProportional { beta: 0.0 } | Damping::Modal { ratio: 0.0 } => DampingMatrix::None,
             Damping::StiffnessProportional { beta } => {
                 let mut d = model.k_s.clone();
                 d.scale(beta);
