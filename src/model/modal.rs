@@ -439,7 +439,7 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
     let scale = d.iter().fold(0.0f64, |m, x| m.max(*x));
     // (μ, z) pairs with A z = iμ z, μ > 0
     let mut found: Vec<(f64, Vec<c64>)> = Vec::with_capacity(nb);
-    let mut av = vec![0.0; 2 * nb];
+    let av = &a * v;
     let mut i = 0;
     while i < 2 * nb {
         let mut j = i + 1;
@@ -448,10 +448,7 @@ fn conservative_gyroscopic(lam: &[f64], g: &Mat<f64>, mr: &Mat<f64>) -> Result<V
         }
         if j - i == 2 {
             // w = v₁ᵀ A v₀
-            for (r, o) in av.iter_mut().enumerate() {
-                *o = (0..2 * nb).map(|c| a[(r, c)] * v[(c, i)]).sum();
-            }
-            let w: f64 = (0..2 * nb).map(|r| v[(r, i + 1)] * av[r]).sum();
+            let w: f64 = (0..2 * nb).map(|r| v[(r, i + 1)] * av[(r, i)]).sum();
             let sgn = if w > 0.0 { -1.0 } else { 1.0 };
             let z: Vec<c64> = (0..2 * nb).map(|r| c64::new(v[(r, i)], sgn * v[(r, i + 1)])).collect();
             found.push((w.abs(), z));
