@@ -173,7 +173,7 @@ pub fn mac(a: &Weighted, b: &Weighted) -> f64 {
 /// modes more widely than the gyroscopic terms alone, hence the larger basis for it.
 pub fn default_basis(model: &FfrModel, count: usize) -> usize {
     let wanted = match model.damping {
-        DampingMatrix::None => (count + 6).max(16),
+        DampingMatrix::None => (count + 4).max(14),
         _ => (count + 12).max(20),
     };
     model.n.min(wanted)
