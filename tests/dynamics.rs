@@ -172,7 +172,7 @@ fn energy_is_conserved_without_damping_at_rho_one() {
     sim.initialize(0.0, &inputs).unwrap();
     let e0 = {
         let (q, v, _) = sim.nodal_state();
-        energy(&sim.model, &motion, q, v)
+        energy(&sim.model, &motion, &q, &v)
     };
     let mut worst: f64 = 0.0;
     let mut ke_max: f64 = 0.0;
@@ -180,10 +180,10 @@ fn energy_is_conserved_without_damping_at_rho_one() {
         sim.step(&inputs, 1e-3).unwrap();
         if k % 100 == 99 {
             let (q, v, _) = sim.nodal_state();
-            let e = energy(&sim.model, &motion, q, v);
+            let e = energy(&sim.model, &motion, &q, &v);
             worst = worst.max((e - e0).abs());
             let mut mv = vec![0.0; v.len()];
-            sim.model.mass.mul_vec(v, &mut mv);
+            sim.model.mass.mul_vec(&v, &mut mv);
             ke_max = ke_max.max(0.5 * v.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>());
         }
     }
@@ -211,7 +211,7 @@ fn time_integration_is_second_order() {
         let x = x.to_vec();
         sim.set_state_consistent(0.0, &x, &v0).unwrap();
         sim.step(&inputs, 0.4).unwrap();
-        sim.nodal_state().0.to_vec()
+        sim.nodal_state().0
     };
     let hs = [4e-3, 2e-3, 1e-3, 5e-4];
     let reference = run(2.5e-5);

@@ -482,13 +482,8 @@ impl Instance {
             None => None,
             Some((x, v, a)) => {
                 let built = if self.sim.is_some() && self.sim_params == Some(s.params) { None } else { Some(self.build_sim(&s.params)?) };
-                let coordinates = built.as_ref().or(self.sim.as_ref()).map(|sim| sim.coordinates()).unwrap_or(0);
-                if x.len() != coordinates || v.len() != coordinates || a.len() != coordinates {
-                    return Err(Failure::error(format!("the state has {} coordinates, this instance's model {coordinates}", x.len())));
-                }
-                if !x.iter().chain(v).chain(a).all(|z| z.is_finite()) || !s.time.is_finite() {
-                    return Err(Failure::error("the state is not finite"));
-                }
+                let sim = built.as_ref().or(self.sim.as_ref()).ok_or_else(|| Failure::error("no simulator"))?;
+                sim.check_state(s.time, x, v, a).map_err(|e| Failure::error(format!("the state does not fit this instance's model of {} coordinates: {e}", sim.coordinates())))?;
                 io.check().map_err(|e| Failure::error(e.to_string()))?;
                 Some(built)
             }

@@ -115,21 +115,6 @@ impl Band {
             }
         }
     }
-    /// y = selfᵀ · x.
-    pub fn mul_vec_transposed(&self, x: &[f64], y: &mut [f64]) {
-        let w = 2 * self.kd + 1;
-        let n = self.n;
-        y[..n].iter_mut().for_each(|v| *v = 0.0);
-        for (i, &xi) in x.iter().enumerate().take(n) {
-            if xi == 0.0 {
-                continue;
-            }
-            let lo = i.saturating_sub(self.kd);
-            let hi = (i + self.kd).min(n - 1);
-            let row = &self.data[i * w + (lo + self.kd - i)..i * w + (hi + self.kd - i) + 1];
-            y[lo..=hi].iter_mut().zip(row).for_each(|(yj, a)| *yj += a * xi);
-        }
-    }
     pub fn to_dense(&self) -> Mat<f64> {
         Mat::from_fn(self.n, self.n, |i, j| self.get(i, j))
     }

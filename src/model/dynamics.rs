@@ -18,7 +18,7 @@ use super::band::{Band, BandLu, SingularPivot};
 use super::blade::Blade;
 use super::dense::{Dense, DenseLu};
 use super::ffr::{DampingMatrix, FfrModel, HubMotion, ModelOptions};
-use super::outputs::OutputMap;
+use super::outputs::{project, OutputMap};
 use super::section::{tilde, N_FIELD_BASIS};
 use nalgebra::Vector3;
 
@@ -343,10 +343,6 @@ pub struct Simulator {
     backend: Backend,
     /// Time (s).
     pub time: f64,
-    /// Full nodal state (q, q̇, q̈), kept in sync for outputs.
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    qdd: Vec<f64>,
     loads: Vec<f64>,
     assembled_motion: Option<HubMotion>,
     assembled_loads: Vec<f64>,
@@ -444,20 +440,15 @@ impl Simulator {
                         Some(out)
                     }
                 };
-                let proj_vec = |v: &[f64]| -> Vec<f64> { (0..modes).map(|j| phi[j * n..(j + 1) * n].iter().zip(v).map(|(a, b)| a * b).sum()).collect() };
-                let bfull = aero.matrix();
-                let mut b = vec![0.0; modes * 6 * ns];
-                for col in 0..6 * ns {
-                    let pv = proj_vec(&bfull[col * n..(col + 1) * n]);
-                    b[col * modes..(col + 1) * modes].copy_from_slice(&pv);
-                }
+                // Φᵀ of every n-long column of B (stored one after the other) and of each Q_k
+                let b = project(aero.matrix(), n, &phi, modes);
                 let inv = Invariants {
                     mass: pr(&model.mass),
                     k_s: pr(&model.k_s),
                     p: model.p.iter().map(pr).collect(),
                     k_geo: model.k_geo.iter().map(pr).collect(),
                     damping,
-                    q_field: model.q_field.iter().map(|v| proj_vec(v)).collect(),
+                    q_field: model.q_field.iter().map(|v| project(v, n, &phi, modes)).collect(),
                     b,
                 };
                 let mut mass_lu = DenseLu::new(modes);
@@ -475,9 +466,6 @@ impl Simulator {
             backend,
             out_map,
             time: 0.0,
-            q: vec![0.0; n],
-            qd: vec![0.0; n],
-            qdd: vec![0.0; n],
             loads: vec![0.0; 6 * ns],
             assembled_motion: None,
             assembled_loads: vec![0.0; 6 * ns],
@@ -552,7 +540,6 @@ impl Simulator {
             Backend::Modal { core, .. } => init(core, steady)?,
         }
         self.inputs = inputs.clone();
-        self.sync();
         Ok(())
     }
 
@@ -604,7 +591,6 @@ impl Simulator {
                 self.factored = Some((inputs.motion, h));
                 self.time += dt;
                 self.inputs.copy_from(inputs);
-                self.sync();
                 Ok(())
             }
             Err(e) => {
@@ -614,34 +600,23 @@ impl Simulator {
         }
     }
 
-    /// Copies the integrator state into the nodal (q, q̇, q̈).
-    fn sync(&mut self) {
+    /// Nodal deflection q, velocity q̇ and acceleration q̈ (free DOFs), computed on request
+    /// (q = Φη in modal form; the time step and the outputs never need them).
+    pub fn nodal_state(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         match &self.backend {
-            Backend::Nodal(c) => {
-                self.q.copy_from_slice(&c.x);
-                self.qd.copy_from_slice(&c.v);
-                self.qdd.copy_from_slice(&c.a);
-            }
+            Backend::Nodal(c) => (c.x.clone(), c.v.clone(), c.a.clone()),
             Backend::Modal { core, phi } => {
-                let n = self.q.len();
-                for v in [&mut self.q, &mut self.qd, &mut self.qdd] {
-                    v.iter_mut().for_each(|x| *x = 0.0);
-                }
-                for j in 0..core.m {
-                    let col = &phi[j * n..(j + 1) * n];
-                    for i in 0..n {
-                        self.q[i] += col[i] * core.x[j];
-                        self.qd[i] += col[i] * core.v[j];
-                        self.qdd[i] += col[i] * core.a[j];
+                let n = self.model.n;
+                let expand = |eta: &[f64]| -> Vec<f64> {
+                    let mut q = vec![0.0; n];
+                    for (j, e) in eta.iter().enumerate() {
+                        q.iter_mut().zip(&phi[j * n..(j + 1) * n]).for_each(|(x, p)| *x += p * e);
                     }
-                }
+                    q
+                };
+                (expand(&core.x), expand(&core.v), expand(&core.a))
             }
         }
-    }
-
-    /// Nodal deflection q, velocity q̇ and acceleration q̈ (free DOFs).
-    pub fn nodal_state(&self) -> (&[f64], &[f64], &[f64]) {
-        (&self.q, &self.qd, &self.qdd)
     }
 
     /// Integrator state (x, v, a) in its own coordinates.
@@ -655,13 +630,7 @@ impl Simulator {
     /// Restores an integrator state (x, v, a) and the time; inputs are those of the last
     /// step (use [`Simulator::set_inputs`] to change them).
     pub fn set_state(&mut self, time: f64, x: &[f64], v: &[f64], a: &[f64]) -> Result<(), DynamicsError> {
-        let m = self.coordinates();
-        if x.len() != m || v.len() != m || a.len() != m {
-            return Err(DynamicsError::Input(format!("state vectors of length {m} expected")));
-        }
-        if !x.iter().chain(v).chain(a).all(|z| z.is_finite()) || !time.is_finite() {
-            return Err(DynamicsError::Input("state is not finite".into()));
-        }
+        self.check_state(time, x, v, a)?;
         let c: (&mut Vec<f64>, &mut Vec<f64>, &mut Vec<f64>) = match &mut self.backend {
             Backend::Nodal(c) => (&mut c.x, &mut c.v, &mut c.a),
             Backend::Modal { core, .. } => (&mut core.x, &mut core.v, &mut core.a),
@@ -670,7 +639,19 @@ impl Simulator {
         c.1.copy_from_slice(v);
         c.2.copy_from_slice(a);
         self.time = time;
-        self.sync();
+        Ok(())
+    }
+
+    /// Refuses a state [`Self::set_state`] would refuse: vectors not of the coordinate count,
+    /// or not finite.
+    pub fn check_state(&self, time: f64, x: &[f64], v: &[f64], a: &[f64]) -> Result<(), DynamicsError> {
+        let m = self.coordinates();
+        if x.len() != m || v.len() != m || a.len() != m {
+            return Err(DynamicsError::Input(format!("state vectors of length {m} expected")));
+        }
+        if !x.iter().chain(v).chain(a).all(|z| z.is_finite()) || !time.is_finite() {
+            return Err(DynamicsError::Input("state is not finite".into()));
+        }
         Ok(())
     }
 
@@ -685,7 +666,6 @@ impl Simulator {
             Backend::Nodal(c) => c.consistent_acceleration(),
             Backend::Modal { core, .. } => core.consistent_acceleration(),
         }
-        self.sync();
         Ok(())
     }
 

@@ -34,7 +34,7 @@ pub struct OutputMap {
 }
 
 /// Rows (each n long, row-major) times Φ (n × m, column-major): the same rows, m long.
-fn project(rows: &[f64], n: usize, phi: &[f64], m: usize) -> Vec<f64> {
+pub(crate) fn project(rows: &[f64], n: usize, phi: &[f64], m: usize) -> Vec<f64> {
     let count = rows.len() / n;
     let mut out = vec![0.0; count * m];
     for r in 0..count {
