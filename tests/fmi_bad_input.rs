@@ -1327,6 +1327,26 @@ struct Layout {
     state: usize,
 }
 
+/// Loads state bytes that must be refused (by fmi2DeSerializeFMUstate or, if that accepts
+/// them, by fmi2SetFMUstate): which function refused them, its status, the log lines, and the
+/// problems found (not fmi2Error, or a log line that does not name `fragment`).
+fn load_refused(f: &Fmu, bytes: &[u8], fragment: &str) -> (&'static str, fmi2Status, Vec<Line>, Vec<String>) {
+    let m = f.mark();
+    let mut st: fmi2FMUstate = null_mut();
+    let sd = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut st) };
+    let (refused_by, s) = if sd == fmi2OK { ("fmi2SetFMUstate", unsafe { fmi2SetFMUstate(f.c, st) }) } else { ("fmi2DeSerializeFMUstate", sd) };
+    let lines = f.since(m);
+    if !st.is_null() {
+        unsafe { fmi2FreeFMUstate(f.c, &mut st) };
+    }
+    let mut problems = vec![];
+    if s != fmi2Error {
+        problems.push(format!("{refused_by} returned {}, expected Error", sname(s)));
+    }
+    check_log(&lines, s, f.logging, &[fragment.to_string()], &mut problems);
+    (refused_by, s, lines, problems)
+}
+
 fn fix_checksum(b: &mut [u8]) {
     let body = b.len() - 8;
     let sum = config::fnv1a(0xcbf2_9ce4_8422_2325, &b[..body]);
@@ -1625,16 +1645,7 @@ fn g_recovery() -> Vec<Case> {
     bytes[diff[0]] = bb[diff[0]];
     bytes[diff[1]] = 0xff; // 255 modes, more than the model's coordinates
     fix_checksum(&mut bytes);
-    let m = f.mark();
-    let mut st: fmi2FMUstate = null_mut();
-    let sd = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut st) };
-    let (refused_by, s) = if sd == fmi2OK { ("fmi2SetFMUstate", unsafe { fmi2SetFMUstate(f.c, st) }) } else { ("fmi2DeSerializeFMUstate", sd) };
-    let lines = f.since(m);
-    let mut problems = vec![];
-    if s != fmi2Error {
-        problems.push(format!("{refused_by} returned {}, expected Error", sname(s)));
-    }
-    check_log(&lines, s, f.logging, &["modes".to_string()], &mut problems);
+    let (refused_by, s, lines, mut problems) = load_refused(&f, &bytes, "modes");
     let post = probe(&f);
     if post != "Terminated" {
         problems.push(format!("the instance is {post} afterwards, expected Terminated"));
@@ -1656,9 +1667,6 @@ fn g_recovery() -> Vec<Case> {
         problems,
         deviation: None,
     });
-    if !st.is_null() {
-        unsafe { fmi2FreeFMUstate(f.c, &mut st) };
-    }
     // the same on an instance without a simulator yet: bytes of a stepped modal instance
     // whose modes field says one more mode than its vectors have. The model builds, the
     // vectors do not fit: refused, and no simulator of the refused model may stay behind
@@ -1675,16 +1683,7 @@ fn g_recovery() -> Vec<Case> {
     bytes[diff[1]] = 8;
     fix_checksum(&mut bytes);
     let fresh = make(St::I, true);
-    let m = fresh.mark();
-    let mut st: fmi2FMUstate = null_mut();
-    let sd = unsafe { fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut st) };
-    let (refused_by, s2) = if sd == fmi2OK { ("fmi2SetFMUstate", unsafe { fmi2SetFMUstate(fresh.c, st) }) } else { ("fmi2DeSerializeFMUstate", sd) };
-    let lines = fresh.since(m);
-    let mut problems = vec![];
-    if s2 != fmi2Error {
-        problems.push(format!("{refused_by} returned {}, expected Error", sname(s2)));
-    }
-    check_log(&lines, s2, fresh.logging, &["coordinates".to_string()], &mut problems);
+    let (refused_by, s2, lines, mut problems) = load_refused(&fresh, &bytes, "coordinates");
     // reference: an instance that never had a simulator, terminated by an unrelated error
     let reference = make(St::I, false);
     req("NaN input", reference.set_real(VR_HUB_OMEGA, f64::NAN), fmi2Error, &reference);
@@ -1704,9 +1703,6 @@ fn g_recovery() -> Vec<Case> {
         problems,
         deviation: None,
     });
-    if !st.is_null() {
-        unsafe { fmi2FreeFMUstate(fresh.c, &mut st) };
-    }
     out.push(check(&f, "fmi2SetFMUstate", Class::Recovery, "restore a saved state after refused model-less state bytes", Want::ok("StepComplete"), || unsafe { fmi2SetFMUstate(f.c, good) }));
     let mut case = check(&f, "fmi2DoStep", Class::Recovery, "step after restoring, after refused model-less state bytes", Want::ok("StepComplete"), || unsafe { fmi2DoStep(f.c, 1e-3, 1e-3, 0) });
     let g = make(St::SC, false);
