@@ -2,8 +2,8 @@
 //! under 0.1 s in release), and one Campbell point against element count.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ffr_blade::model::campbell::campbell;
-use ffr_blade::model::modal::modes_at;
+use ffr_blade::analysis::campbell::campbell;
+use ffr_blade::analysis::modal::modes_at;
 use ffr_blade::model::{steady_rotation, Discretisation, FfrModel, ModelOptions};
 use std::hint::black_box;
 

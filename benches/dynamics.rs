@@ -4,7 +4,7 @@
 //! reported time / 100.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ffr_blade::model::dynamics::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
+use ffr_blade::sim::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
 use ffr_blade::model::{steady_rotation, Discretisation, ModelOptions};
 use std::hint::black_box;
 

@@ -1,8 +1,8 @@
 //! Prints the cost of one Campbell point (10 modes) and of one internal time step against the
 //! element count, with the fitted growth exponents (used by packaging/bench).
 
-use ffr_blade::model::dynamics::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
-use ffr_blade::model::modal::modes_at;
+use ffr_blade::sim::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
+use ffr_blade::analysis::modal::modes_at;
 use ffr_blade::model::{steady_rotation, Discretisation, FfrModel, ModelOptions};
 use std::time::Instant;
 

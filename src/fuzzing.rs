@@ -14,7 +14,7 @@ fn assemble(blade: &crate::model::Blade) {
     };
     if n <= ASSEMBLE_UP_TO && blade.stations.len() <= 200 {
         let m = FfrModel::new(blade, ModelOptions::default());
-        let _ = crate::model::modal::modes_at(&m, &crate::model::steady_rotation(&blade.rotor, blade.rotor.nominal_speed), 3);
+        let _ = crate::analysis::modal::modes_at(&m, &crate::model::steady_rotation(&blade.rotor, blade.rotor.nominal_speed), 3);
     }
 }
 

@@ -13,7 +13,7 @@
 
 mod common;
 use common::*;
-use ffr_blade::model::modal::modes_at;
+use ffr_blade::analysis::modal::modes_at;
 use ffr_blade::model::*;
 
 fn freqs(b: &Blade) -> Vec<f64> {

@@ -4,9 +4,10 @@
 
 mod common;
 use common::*;
-use ffr_blade::model::dynamics::*;
-use ffr_blade::model::modal::{modes_at, symmetric_eigen, ModeKind};
-use ffr_blade::model::statics::steady_deflection;
+use ffr_blade::sim::*;
+use ffr_blade::analysis::modal::{modes_at, ModeKind};
+use ffr_blade::linalg::eigen::symmetric_eigen;
+use ffr_blade::analysis::statics::steady_deflection;
 use ffr_blade::model::*;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -156,7 +157,7 @@ fn energy(model: &FfrModel, motion: &HubMotion, q: &[f64], v: &[f64]) -> f64 {
     let k = model.stiffness(motion);
     let q0 = model.steady_load(motion);
     let (mut mv, mut kq) = (vec![0.0; n], vec![0.0; n]);
-    model.mass.mul_vec(v, &mut mv);
+    model.inv.mass.mul_vec(v, &mut mv);
     k.mul_vec(q, &mut kq);
     (0..n).map(|i| 0.5 * v[i] * mv[i] + 0.5 * q[i] * kq[i] - q0[i] * q[i]).sum()
 }
@@ -183,7 +184,7 @@ fn energy_is_conserved_without_damping_at_rho_one() {
             let e = energy(&sim.model, &motion, &q, &v);
             worst = worst.max((e - e0).abs());
             let mut mv = vec![0.0; v.len()];
-            sim.model.mass.mul_vec(&v, &mut mv);
+            sim.model.inv.mass.mul_vec(&v, &mut mv);
             ke_max = ke_max.max(0.5 * v.iter().zip(&mv).map(|(a, b)| a * b).sum::<f64>());
         }
     }
@@ -354,7 +355,7 @@ fn undamped_modes_used_by_the_modal_form_are_mass_orthonormal() {
     let model = FfrModel::new(&blade, ModelOptions::default());
     let k = model.stiffness(&steady_rotation(&blade.rotor, 44.4)).to_dense();
     let ks = faer::Mat::from_fn(model.n, model.n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
-    let m = model.mass.to_dense();
+    let m = model.inv.mass.to_dense();
     let (_, phi) = symmetric_eigen(&ks, &m).unwrap();
     let g = phi.transpose() * &m * &phi;
     for i in 0..10 {
@@ -372,7 +373,7 @@ fn undamped_modes_used_by_the_modal_form_are_mass_orthonormal() {
 /// the modal maps must equal the nodal ones evaluated at q = Φη.
 #[test]
 fn output_maps_equal_the_summation_to_first_order() {
-    use ffr_blade::model::outputs::OutputMap;
+    use ffr_blade::sim::outputs::OutputMap;
     let blade = ffr_blade::io::default_blade();
     let sim = Simulator::new(&blade, nodal(InitialState::Rest, 0.8, 1e-3)).unwrap();
     let (model, aero) = (&sim.model, &sim.aero);

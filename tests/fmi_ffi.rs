@@ -5,7 +5,7 @@
 use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
-use ffr_blade::model::dynamics::{DynamicsOptions, Inputs, Outputs, Simulator};
+use ffr_blade::sim::{DynamicsOptions, Inputs, Outputs, Simulator};
 use nalgebra::Vector3;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
@@ -94,7 +94,7 @@ fn outputs_equal_the_library_time_integration_bitwise() {
     set(&f, VR_HUB_GRAVITY + 2, -9.81);
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
     // the FMU's default parameters: nodal, h_max 1 ms, ρ∞ 0.8, steady initial state
-    let opts = DynamicsOptions { initial: ffr_blade::model::dynamics::InitialState::Steady, ..DynamicsOptions::default() };
+    let opts = DynamicsOptions { initial: ffr_blade::sim::InitialState::Steady, ..DynamicsOptions::default() };
     let mut sim = Simulator::new(&blade, opts).unwrap();
     let mut inputs = Inputs::new(ns, Default::default());
     inputs.motion.omega = Vector3::new(0.0, 0.0, 44.4);

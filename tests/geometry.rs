@@ -2,7 +2,7 @@
 
 mod common;
 use common::*;
-use ffr_blade::model::modal::modes_at;
+use ffr_blade::analysis::modal::modes_at;
 use ffr_blade::model::*;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 

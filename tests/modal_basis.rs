@@ -1,7 +1,7 @@
 //! The reduced modal basis used for the gyroscopic and damped eigenproblem against the full
 //! state-space solution (an independent computation of the same linear model).
 
-use ffr_blade::model::modal::{default_basis, modes_with_basis};
+use ffr_blade::analysis::modal::{default_basis, modes_with_basis};
 use ffr_blade::model::*;
 
 #[test]
@@ -58,8 +58,8 @@ fn hermitian_path_for_the_conservative_problem_matches_the_general_eigensolver()
 /// eigenvectors spanning the same modes.
 #[test]
 fn lanczos_lowest_modes_equal_the_dense_solver() {
-    use ffr_blade::model::lanczos::lowest_modes;
-    use ffr_blade::model::modal::symmetric_eigen;
+    use ffr_blade::linalg::lanczos::lowest_modes;
+    use ffr_blade::linalg::eigen::symmetric_eigen;
     let wright = ffr_blade::io::bmodes::read_deck(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/bmodes/03_rotating_uniform_blade/rotating_blade.bmi"))).unwrap();
     let mut default = ffr_blade::io::default_blade();
     default.discretisation = Discretisation::Uniform(20);
@@ -71,8 +71,8 @@ fn lanczos_lowest_modes_equal_the_dense_solver() {
             ks.scale(0.5);
             ks.axpy_transposed(0.5, &k);
             let count = 26;
-            let low = lowest_modes(&ks, &model.mass, count).expect("a cantilevered blade has a positive definite stiffness");
-            let m = model.mass.to_dense();
+            let low = lowest_modes(&ks, &model.inv.mass, count).expect("a cantilevered blade has a positive definite stiffness");
+            let m = model.inv.mass.to_dense();
             let (lam, phi) = symmetric_eigen(&ks.to_dense(), &m).unwrap();
             for i in 0..count {
                 assert!((low.lam[i] - lam[i]).abs() <= 1e-9 * lam[i], "{} Ω = {speed}: λ{i} {} vs dense {}", blade.name, low.lam[i], lam[i]);
@@ -91,8 +91,8 @@ fn lanczos_lowest_modes_equal_the_dense_solver() {
 /// ε·λ_max, and this stiff 30-element model has λ_max/λ₁ ≈ 1e10.
 #[test]
 fn repeated_frequencies_are_not_skipped() {
-    use ffr_blade::model::lanczos::lowest_modes;
-    use ffr_blade::model::modal::symmetric_eigen;
+    use ffr_blade::linalg::lanczos::lowest_modes;
+    use ffr_blade::linalg::eigen::symmetric_eigen;
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/fmu_uniform.toml")).unwrap();
     let text = text.replace("ei_lag = 2.0e5", "ei_lag = 2.0e4").replace("m_xixi = 0.03", "m_xixi = 0.0005").replace("m_etaeta = 0.001", "m_etaeta = 0.0005").replace("elements = 16", "elements = 30");
     let text = text.replace("[damping]\nmodel = \"stiffness_proportional\"\nbeta = 0.02\n", "");
@@ -101,10 +101,10 @@ fn repeated_frequencies_are_not_skipped() {
     let model = FfrModel::new(&blade, ModelOptions::default());
     let k = model.stiffness(&steady_rotation(&blade.rotor, 0.0));
     assert!(k.asymmetry() < 1e-12, "the stiffness at rest is symmetric");
-    let m = model.mass.to_dense();
+    let m = model.inv.mass.to_dense();
     let (lam, _) = symmetric_eigen(&k.to_dense(), &m).unwrap();
     let count = 20;
-    match lowest_modes(&k, &model.mass, count) {
+    match lowest_modes(&k, &model.inv.mass, count) {
         Some(low) => {
             // round section: flap i and lag i coincide (bending modes come in pairs)
             assert!((low.lam[1] - low.lam[0]).abs() < 1e-10 * low.lam[0], "first bending pair {} {}", low.lam[0], low.lam[1]);
@@ -114,7 +114,7 @@ fn repeated_frequencies_are_not_skipped() {
         }
         None => eprintln!("the Lanczos solver declined; the dense path answers"),
     }
-    let modes = ffr_blade::model::modal::modes_at(&model, &steady_rotation(&blade.rotor, 0.0), 10).unwrap();
+    let modes = ffr_blade::analysis::modal::modes_at(&model, &steady_rotation(&blade.rotor, 0.0), 10).unwrap();
     for (i, md) in modes.iter().enumerate() {
         let expect = lam[i].sqrt() / (2.0 * std::f64::consts::PI);
         assert!((md.natural_hz - expect).abs() < 1e-5 * expect, "mode {i}: {} vs {}", md.natural_hz, expect);

@@ -8,7 +8,7 @@
 
 mod common;
 use common::*;
-use ffr_blade::model::modal::{modes_at, ModeKind};
+use ffr_blade::analysis::modal::{modes_at, ModeKind};
 use ffr_blade::model::*;
 use std::f64::consts::PI;
 

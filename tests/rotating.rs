@@ -3,8 +3,8 @@
 
 mod common;
 use common::*;
-use ffr_blade::model::modal::{modes_at, ModeKind};
-use ffr_blade::model::statics::steady_deflection;
+use ffr_blade::analysis::modal::{modes_at, ModeKind};
+use ffr_blade::analysis::statics::steady_deflection;
 use ffr_blade::model::*;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;

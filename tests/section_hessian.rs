@@ -5,7 +5,9 @@
 //! equal the model's W(Ã) + diag(0, K_θ) (docs/theory.md §3, §6). This is where the
 //! propeller moment comes from.
 
-use ffr_blade::model::section::{tilde, Field, MassPoint, Projection};
+use ffr_blade::linalg::tilde;
+use ffr_blade::model::hub::Field;
+use ffr_blade::model::section::{MassPoint, Projection};
 use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 
 #[test]

@@ -4,8 +4,8 @@ mod plot;
 pub mod simulate;
 
 use crate::io::blade_or_default;
-use crate::model::campbell::{campbell, label_modes, Campbell};
-use crate::model::modal::modes_at;
+use crate::analysis::campbell::{campbell, label_modes, Campbell};
+use crate::analysis::modal::modes_at;
 use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, ModelOptions, Projection};
 use clap::{Args, Parser, Subcommand};
 use std::fmt::Write as _;
@@ -315,7 +315,7 @@ pub fn run() -> ExitCode {
         Command::Modes { model, rpm } => run_modes(model, *rpm),
         Command::Check { blade } => run_check(blade.as_ref()),
         Command::Package { blade, stations, out, binary } => {
-            let bin = match binary.clone().or_else(crate::package::default_binary) {
+            let bin = match binary.clone().or_else(crate::fmi::package::default_binary) {
                 Some(b) => b,
                 None => {
                     eprintln!("error: cannot find libffr_blade.so next to this executable: build it with `cargo build --release` or pass --binary");
@@ -326,7 +326,7 @@ pub fn run() -> ExitCode {
                 eprintln!("error: --stations must be between 1 and {}", crate::model::blade::MAX_AERO_STATIONS);
                 return ExitCode::FAILURE;
             }
-            crate::package::package(&crate::package::PackageSpec { blade: blade.as_deref(), stations: *stations, binary: &bin, out }).map(|guid| {
+            crate::fmi::package::package(&crate::fmi::package::PackageSpec { blade: blade.as_deref(), stations: *stations, binary: &bin, out }).map(|guid| {
                 println!("{} (GUID {guid})", out.display());
             })
         }

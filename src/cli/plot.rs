@@ -1,7 +1,7 @@
 //! SVG Campbell diagram: frequency against rotor speed, per-rev lines, labelled modes.
 
-use crate::model::campbell::Campbell;
-use crate::model::modal::ModeKind;
+use crate::analysis::campbell::Campbell;
+use crate::analysis::modal::ModeKind;
 use plotters::prelude::*;
 use std::path::Path;
 

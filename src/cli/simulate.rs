@@ -6,7 +6,7 @@
 //! - `spin-up`: from rest, the hub speed follows the smooth profile of Kane, Ryan & Banerjee
 //!   (1987) up to nominal over 60 % of the duration, no aerodynamic load.
 
-use crate::model::dynamics::{DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
+use crate::sim::{DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
 use crate::model::{steady_rotation, Blade, HubMotion, ModelOptions, Projection};
 use nalgebra::Vector3;
 use std::f64::consts::PI;

@@ -5,7 +5,7 @@
 use super::config::{self, FmuBlade};
 use super::variables::{resolve, Resolved, Slot, FIXED_OUTPUTS, HUB_INPUTS};
 use super::xml::LOG_CATEGORIES;
-use crate::model::dynamics::{DynamicsError, DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
+use crate::sim::{DynamicsError, DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
 use crate::model::{Damping, ModelOptions, Projection};
 use nalgebra::Vector3;
 

@@ -5,6 +5,7 @@
 pub mod config;
 pub mod ffi;
 pub mod instance;
+pub mod package;
 pub mod state;
 pub mod variables;
 pub mod xml;

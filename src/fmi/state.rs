@@ -9,7 +9,7 @@
 
 use super::config::fnv1a;
 use super::instance::{Failure, Instance, Params, State};
-use crate::model::dynamics::InitialState;
+use crate::sim::InitialState;
 use crate::model::Projection;
 
 const MAGIC: &[u8; 8] = b"FFRBLADE";

@@ -137,7 +137,7 @@ pub fn stiffness_local(l: f64, sections: &[SectionStiffness; 4], sc: [f64; 2]) -
 fn rigid_link(sc: [f64; 2]) -> Mat12 {
     let mut t = Mat12::identity();
     let r = nalgebra::Vector3::new(0.0, sc[0], sc[1]);
-    let rt = crate::model::section::tilde(&r);
+    let rt = crate::linalg::tilde(&r);
     for n in 0..2 {
         let o = 6 * n;
         // θ × r = −r̃ θ

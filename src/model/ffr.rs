@@ -1,4 +1,4 @@
-//! The FFR blade model: precomputed invariants of the flexible equations.
+//! The FFR blade model: assembly of the invariants of the flexible equations, once.
 //!
 //! With the frame's motion prescribed (ω, ω̇, a₀, g in the root frame), the flexible DOFs q
 //! obey (docs/theory.md)
@@ -6,42 +6,28 @@
 //!   M_ff q̈ + (G(ω) + D) q̇ + (K_s + K_geo(β, Ã) + K_in(Ã)) q = Q₀(β, Ã) + Q_e,
 //!
 //! with β = g − a₀ and Ã = ω̇̃ + ω̃ω̃. Everything is linear in ω (G), in (β, Ã) (K_geo, Q₀) and
-//! in Ã (K_in), so the model stores one band matrix or vector per basis field and evaluates a
-//! new hub motion as a weighted sum, never a reassembly:
+//! in Ã (K_in), so the model assembles one band matrix or vector per basis field
+//! ([`Invariants`]) and every later hub motion is a weighted sum of them
+//! ([`super::invariants`], the one evaluation), never a reassembly:
 //!
 //!   G(ω) = 2 Σᵢⱼ ω̃ᵢⱼ Pᵢⱼ,  K_in(Ã) = Σᵢⱼ Ãᵢⱼ Pᵢⱼ,  Pᵢⱼ = ∫ρ Sᵢᵀ Sⱼ dV (rows i, j of S),
 //!   K_geo = Σₖ cₖ (K_σ,k + K_θ,k),  Q₀ = Σₖ cₖ Q_k,  cₖ the coefficients of (β, Ã).
+//!
+//! Besides the invariants the model keeps what the outputs and the mode classification need:
+//! S̄, the first moment and mass of the undeformed blade, the node frames and tributary
+//! masses, and the mass samples (Gauss points and point masses).
 
-use super::band::Band;
-use super::blade::{Blade, Damping, RootCondition};
+use super::blade::{Blade, RootCondition};
 use super::element::{self, Mat6x12, GAUSS};
+use super::hub::{Field, HubMotion, N_FIELD_BASIS};
+use super::invariants::{Damping, Invariants};
 use super::mesh::Mesh;
-use super::section::{tilde, Field, MassPoint, Projection, N_FIELD_BASIS};
-use nalgebra::{Matrix3, Vector3, Vector6};
+use super::section::{MassPoint, Projection};
+use crate::linalg::{tilde, Band};
+use nalgebra::{Matrix3, Vector3};
 
 /// Half bandwidth of every matrix: two nodes of six DOFs.
 pub const KD: usize = 11;
-
-/// Hub (floating-frame) motion, all in the blade root frame.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct HubMotion {
-    /// Angular velocity ω (rad/s).
-    pub omega: Vector3<f64>,
-    /// Angular acceleration ω̇ (rad/s²).
-    pub omega_dot: Vector3<f64>,
-    /// Linear acceleration of the frame origin a₀ (m/s²).
-    pub acc: Vector3<f64>,
-    /// Gravity g (m/s²).
-    pub gravity: Vector3<f64>,
-}
-
-impl HubMotion {
-    /// The body-acceleration field b(u) = (g − a₀) − (ω̇̃ + ω̃ω̃) u.
-    pub fn field(&self) -> Field {
-        let w = tilde(&self.omega);
-        Field { beta: self.gravity - self.acc, a: tilde(&self.omega_dot) + w * w }
-    }
-}
 
 /// Options fixed when the model is built.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,23 +46,15 @@ impl Default for ModelOptions {
 
 /// One mass sample: a Gauss point of an element (weights w·l) or a concentrated mass.
 #[derive(Clone, Debug)]
-struct MassSample {
-    element: usize,
+pub(crate) struct MassSample {
+    pub(crate) element: usize,
     /// Arc length (m).
-    s: f64,
-    weight: f64,
-    mp: MassPoint,
-    shape: Mat6x12,
+    pub(crate) s: f64,
+    pub(crate) weight: f64,
+    pub(crate) mp: MassPoint,
+    pub(crate) shape: Mat6x12,
     /// A concentrated mass (not a Gauss point of the distributed mass).
-    concentrated: bool,
-}
-
-/// Damping matrix of the flexible DOFs.
-#[derive(Clone, Debug)]
-pub enum DampingMatrix {
-    None,
-    Band(Band),
-    Dense(faer::Mat<f64>),
+    pub(crate) concentrated: bool,
 }
 
 /// The assembled FFR blade model.
@@ -89,34 +67,20 @@ pub struct FfrModel {
     pub n: usize,
     /// Free-DOF index of each nodal DOF (6 per node, root frame), None where constrained.
     pub dof: Vec<Option<usize>>,
-    /// M_ff = ∫ρ SᵀS dV (complemented S).
-    pub mass: Band,
-    /// Structural stiffness K_s.
-    pub k_s: Band,
-    /// Pᵢⱼ (index 3i + j) with the chosen projection.
-    pub p: Vec<Band>,
-    /// Q_k, steady load of basis field k.
-    pub q_field: Vec<Vec<f64>>,
-    /// K_σ,k + K_θ,k, geometric stiffness of basis field k.
-    pub k_geo: Vec<Band>,
+    /// M_ff, K_s, Pᵢⱼ, K_geo,k, Q_k and the damping, in band storage.
+    pub inv: Invariants<Band>,
     /// S̄ = ∫ρ S dV (3 × n, complemented), rows x, y, z.
     pub s_bar: [Vec<f64>; 3],
     /// S_t = ∫ρ u₀ dV, the first moment of the undeformed blade about the root (kg·m).
     pub first_moment: Vector3<f64>,
     /// Total mass (kg).
     pub total_mass: f64,
-    pub damping: DampingMatrix,
     /// Per node: frame (columns: along the axis, chordwise, flapwise), tributary mass (kg)
     /// and tributary polar mass moment (kg·m²), for classifying mode shapes.
     pub node_frames: Vec<Matrix3<f64>>,
     pub node_mass: Vec<f64>,
     pub node_polar: Vec<f64>,
-    samples: Vec<MassSample>,
-}
-
-/// Basis field coefficients of a hub motion.
-pub fn field_coefficients(motion: &HubMotion) -> [f64; N_FIELD_BASIS] {
-    motion.field().coefficients()
+    pub(crate) samples: Vec<MassSample>,
 }
 
 impl FfrModel {
@@ -145,15 +109,17 @@ impl FfrModel {
             options,
             n,
             dof,
-            mass: Band::zeros(n, KD),
-            k_s: Band::zeros(n, KD),
-            p: (0..9).map(|_| Band::zeros(n, KD)).collect(),
-            q_field: vec![vec![0.0; n]; N_FIELD_BASIS],
-            k_geo: (0..N_FIELD_BASIS).map(|_| Band::zeros(n, KD)).collect(),
+            inv: Invariants {
+                mass: Band::zeros(n, KD),
+                k_s: Band::zeros(n, KD),
+                p: (0..9).map(|_| Band::zeros(n, KD)).collect(),
+                k_geo: (0..N_FIELD_BASIS).map(|_| Band::zeros(n, KD)).collect(),
+                q_field: vec![vec![0.0; n]; N_FIELD_BASIS],
+                damping: Damping::None,
+            },
             s_bar: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             first_moment: Vector3::zeros(),
             total_mass: 0.0,
-            damping: DampingMatrix::None,
             node_frames: vec![Matrix3::identity(); nn],
             node_mass: vec![0.0; nn],
             node_polar: vec![0.0; nn],
@@ -165,17 +131,7 @@ impl FfrModel {
         if options.geometric_stiffness {
             model.assemble_geometric(proj);
         }
-        model.damping = match blade.damping {
-            // a zero coefficient is no damping: the modal analysis then takes the
-            // conservative path (and its smaller basis)
-            Damping::None | Damping::StiffnessProportional { beta: 0.0 } | Damping::Modal { ratio: 0.0 } => DampingMatrix::None,
-            Damping::StiffnessProportional { beta } => {
-                let mut d = model.k_s.clone();
-                d.scale(beta);
-                DampingMatrix::Band(d)
-            }
-            Damping::Modal { ratio } => DampingMatrix::Dense(super::modal::modal_damping(&model, ratio)),
-        };
+        model.inv.damping = super::damping::damping(&blade.damping, &model.inv.k_s, &model.inv.mass);
         model
     }
 
@@ -253,7 +209,7 @@ impl FfrModel {
         }
     }
 
-    fn scatter_vec(v: &mut [f64], map: &[Option<usize>; 12], x: &element::Vec12) {
+    pub(crate) fn scatter_vec(v: &mut [f64], map: &[Option<usize>; 12], x: &element::Vec12) {
         for a in 0..12 {
             if let Some(i) = map[a] {
                 v[i] += x[a];
@@ -269,18 +225,18 @@ impl FfrModel {
             let sh = &smp.shape;
             let w = smp.weight;
             let mm = sh.transpose() * smp.mp.w_mass() * sh * w;
-            Self::scatter(&mut self.mass, &map, &mm);
+            Self::scatter(&mut self.inv.mass, &map, &mm);
             for i in 0..3 {
                 for j in 0..3 {
                     let mut a = Matrix3::zeros();
                     a[(i, j)] = 1.0;
                     let pij = sh.transpose() * smp.mp.w(&a, proj) * sh * w;
-                    Self::scatter(&mut self.p[3 * i + j], &map, &pij);
+                    Self::scatter(&mut self.inv.p[3 * i + j], &map, &pij);
                 }
             }
             for (k, f) in bases.iter().enumerate() {
                 let q = sh.transpose() * smp.mp.load(f, proj) * w;
-                Self::scatter_vec(&mut self.q_field[k], &map, &q);
+                Self::scatter_vec(&mut self.inv.q_field[k], &map, &q);
             }
             // S̄ = ∫ρ [I, −ũ_A] Ŝ dV
             let mp = &smp.mp;
@@ -319,7 +275,7 @@ impl FfrModel {
             let kl = element::stiffness_local(el.length, &secs, mid.sc);
             let kg = element::matrix_global(&kl, &el.frame(mid.twist));
             let map = self.map(e);
-            Self::scatter(&mut self.k_s, &map, &kg);
+            Self::scatter(&mut self.inv.k_s, &map, &kg);
         }
     }
 
@@ -404,177 +360,24 @@ impl FfrModel {
                     }
                 }
                 let map = self.map(e);
-                Self::scatter(&mut self.k_geo[k], &map, &kg);
+                Self::scatter(&mut self.inv.k_geo[k], &map, &kg);
             }
         }
     }
 
-    /// K = K_s + K_geo + K_in for the motion: the stiffness of the linearised equations.
+    /// K = K_s + K_geo + K_in for the motion ([`Invariants::stiffness_into`]).
     pub fn stiffness(&self, motion: &HubMotion) -> Band {
-        let c = field_coefficients(motion);
-        let mut k = self.k_s.clone();
-        for (ck, kg) in c.iter().zip(&self.k_geo) {
-            k.axpy(*ck, kg);
-        }
-        let a = motion.field().a;
-        for i in 0..3 {
-            for j in 0..3 {
-                k.axpy(a[(i, j)], &self.p[3 * i + j]);
-            }
-        }
-        k
+        self.inv.stiffness(motion)
     }
 
     /// G(ω) = 2 ∫ρ Sᵀ ω̃ S dV (skew-symmetric).
     pub fn gyroscopic(&self, omega: &Vector3<f64>) -> Band {
-        let w = tilde(omega);
-        let mut g = Band::zeros(self.n, KD);
-        for i in 0..3 {
-            for j in 0..3 {
-                g.axpy(2.0 * w[(i, j)], &self.p[3 * i + j]);
-            }
-        }
-        g
+        self.inv.gyroscopic(omega)
     }
 
     /// Steady load Q₀ = ∫ρ Sᵀ b(u₀) dV of the hub motion's body-force field.
     pub fn steady_load(&self, motion: &HubMotion) -> Vec<f64> {
-        let c = field_coefficients(motion);
-        let mut q = vec![0.0; self.n];
-        for (ck, qk) in c.iter().zip(&self.q_field) {
-            for (x, y) in q.iter_mut().zip(qk) {
-                *x += ck * y;
-            }
-        }
-        q
-    }
-
-    /// Projection of a force f (N) and moment m (N·m) applied at arc length s, at offset
-    /// (ξ, η) in the section axes: Q = Ŝᵀ [f; u_e × f + m]. With the translational
-    /// projection the offset is ignored.
-    pub fn point_load(&self, s: f64, offset: [f64; 2], force: Vector3<f64>, moment: Vector3<f64>) -> Vec<f64> {
-        let mut q = vec![0.0; self.n];
-        self.add_point_load(&mut q, s, offset, force, moment);
-        q
-    }
-
-    /// Adds the projection of a point load to q (see [`FfrModel::point_load`]).
-    pub fn add_point_load(&self, q: &mut [f64], s: f64, offset: [f64; 2], force: Vector3<f64>, moment: Vector3<f64>) {
-        let (e, sig) = self.mesh.locate(s);
-        let el = &self.mesh.elements[e];
-        let sh = element::shape_global(&element::shape_local(sig, el.length), &el.frame0);
-        let fr = el.frame(self.mesh.section_at(s).twist);
-        let u = offset[0] * fr.column(1) + offset[1] * fr.column(2);
-        let arm = if self.options.projection == Projection::Complemented { u.cross(&force) } else { Vector3::zeros() };
-        let mut v = nalgebra::Vector6::zeros();
-        v.fixed_rows_mut::<3>(0).copy_from(&force);
-        v.fixed_rows_mut::<3>(3).copy_from(&(arm + moment));
-        let x = sh.transpose() * v;
-        Self::scatter_vec(q, &self.map(e), &x);
-    }
-
-    /// Projection of distributed loads: `load(s)` returns the force (N/m) and moment (N·m/m)
-    /// per length at arc length s, applied at section offset `offset(s)`.
-    pub fn distributed_load(&self, load: impl Fn(f64) -> (Vector3<f64>, Vector3<f64>), offset: impl Fn(f64) -> [f64; 2]) -> Vec<f64> {
-        let mut q = vec![0.0; self.n];
-        for el in &self.mesh.elements {
-            for (sig, w) in GAUSS {
-                let s = el.arc(sig);
-                let (f, m) = load(s);
-                self.add_point_load(&mut q, s, offset(s), f * (w * el.length), m * (w * el.length));
-            }
-        }
-        q
-    }
-
-    /// Force the blade exerts on the hub at the root, in the root frame (N):
-    /// −[m (a₀ − g) + Ã (S_t + S̄ q) + 2 ω̃ S̄ q̇ + S̄ q̈] + F_ext, F_ext the resultant of the
-    /// external loads.
-    pub fn root_force(&self, motion: &HubMotion, q: &[f64], qd: &[f64], qdd: &[f64], f_ext: Vector3<f64>) -> Vector3<f64> {
-        let dot = |r: usize, x: &[f64]| self.s_bar[r].iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
-        let sq = Vector3::new(dot(0, q), dot(1, q), dot(2, q));
-        let sqd = Vector3::new(dot(0, qd), dot(1, qd), dot(2, qd));
-        let sqdd = Vector3::new(dot(0, qdd), dot(1, qdd), dot(2, qdd));
-        let f = motion.field();
-        let inertial = self.total_mass * (motion.acc - motion.gravity) + f.a * (self.first_moment + sq) + 2.0 * tilde(&motion.omega) * sqd + sqdd;
-        f_ext - inertial
-    }
-
-    /// Inertial resultant of the blade about the root origin, ∫ρ [a_P; ū × a_P] dV with
-    /// a₀ − g in place of a₀ (gravity as an inertial field), to first order in the section
-    /// rotations. The load the blade exerts on the hub is the external resultant minus this.
-    pub fn inertial_resultant(&self, motion: &HubMotion, q: &[f64], qd: &[f64], qdd: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
-        let f = motion.field();
-        let w2 = 2.0 * tilde(&motion.omega);
-        let a0 = motion.acc - motion.gravity;
-        let mut force = Vector3::zeros();
-        let mut moment = Vector3::zeros();
-        for smp in &self.samples {
-            let map = self.map(smp.element);
-            let (mut x, mut xd, mut xdd) = (Vector6::zeros(), Vector6::zeros(), Vector6::zeros());
-            for a in 0..12 {
-                if let Some(i) = map[a] {
-                    let col = smp.shape.column(a);
-                    x += col * q[i];
-                    xd += col * qd[i];
-                    xdd += col * qdd[i];
-                }
-            }
-            let (fs, ms) = sample_inertia(&smp.mp, &a0, &f.a, &w2, &x, &xd, &xdd);
-            force += smp.weight * fs;
-            moment += smp.weight * ms;
-        }
-        (force, moment)
-    }
-
-    /// The inertial resultant as precomputed linear maps, exact to first order in
-    /// (q, q̇, q̈): its coefficients are linear in the field basis (β, Ã) for the terms
-    /// in 1 and q, in ω (through 2ω̃) for q̇, and constant for q̈. Each coefficient is taken
-    /// from [`sample_inertia`] itself, as (R(+e) − R(−e))/2 for a unit coordinate e (exactly
-    /// the linear part, R being quadratic), so maps and summation cannot disagree.
-    pub fn inertial_maps(&self) -> InertialMaps {
-        let n = self.n;
-        let mut maps = InertialMaps { n, zeroth: [[0.0; 6]; N_FIELD_BASIS], q: vec![0.0; N_FIELD_BASIS * 6 * n], qd: vec![0.0; 3 * 6 * n], qdd: vec![0.0; 6 * n] };
-        let z6 = Vector6::zeros();
-        let z3 = Matrix3::zeros();
-        let zv = Vector3::zeros();
-        let fields: Vec<(Vector3<f64>, Matrix3<f64>)> = (0..N_FIELD_BASIS).map(|b| {
-            let fb = Field::basis(b);
-            (-fb.beta, fb.a)
-        }).collect();
-        let spins: Vec<Matrix3<f64>> = (0..3).map(|k| 2.0 * tilde(&Vector3::ith(k, 1.0))).collect();
-        let add = |dst: &mut [f64], i: usize, w: f64, plus: (Vector3<f64>, Vector3<f64>), minus: (Vector3<f64>, Vector3<f64>)| {
-            for r in 0..3 {
-                dst[r * n + i] += 0.5 * w * (plus.0[r] - minus.0[r]);
-                dst[(r + 3) * n + i] += 0.5 * w * (plus.1[r] - minus.1[r]);
-            }
-        };
-        for smp in &self.samples {
-            let w = smp.weight;
-            let mp = &smp.mp;
-            for (b, (a0, fa)) in fields.iter().enumerate() {
-                let (f0, m0) = sample_inertia(mp, a0, fa, &z3, &z6, &z6, &z6);
-                for r in 0..3 {
-                    maps.zeroth[b][r] += w * f0[r];
-                    maps.zeroth[b][r + 3] += w * m0[r];
-                }
-            }
-            let map = self.map(smp.element);
-            for a in 0..12 {
-                let Some(i) = map[a] else { continue };
-                let e: Vector6<f64> = smp.shape.column(a).into_owned();
-                for (b, (a0, fa)) in fields.iter().enumerate() {
-                    let dst = &mut maps.q[b * 6 * n..(b + 1) * 6 * n];
-                    add(dst, i, w, sample_inertia(mp, a0, fa, &z3, &e, &z6, &z6), sample_inertia(mp, a0, fa, &z3, &(-e), &z6, &z6));
-                }
-                for (k, w2) in spins.iter().enumerate() {
-                    let dst = &mut maps.qd[k * 6 * n..(k + 1) * 6 * n];
-                    add(dst, i, w, sample_inertia(mp, &zv, &z3, w2, &z6, &e, &z6), sample_inertia(mp, &zv, &z3, w2, &z6, &(-e), &z6));
-                }
-                add(&mut maps.qdd, i, w, sample_inertia(mp, &zv, &z3, &z3, &z6, &z6, &e), sample_inertia(mp, &zv, &z3, &z3, &z6, &z6, &(-e)));
-            }
-        }
-        maps
+        self.inv.steady_load(motion)
     }
 
     /// Nodal displacement (3) and rotation (3) of node k in the root frame from q.
@@ -584,44 +387,3 @@ impl FfrModel {
     }
 }
 
-/// Inertial resultant of one mass sample (per unit weight): force and moment about the root
-/// origin for the root acceleration a₀ − g, field matrix Ã, 2ω̃, and the sample's axis
-/// displacement/rotation x = [d; θ] with its rates, to first order in θ.
-fn sample_inertia(mp: &MassPoint, a0: &Vector3<f64>, fa: &Matrix3<f64>, w2: &Matrix3<f64>, x: &Vector6<f64>, xd: &Vector6<f64>, xdd: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let cross_moment = super::section::cross_moment;
-    let (d, th) = (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]));
-    let (dd, thd) = (Vector3::new(xd[0], xd[1], xd[2]), Vector3::new(xd[3], xd[4], xd[5]));
-    let (ddd, thdd) = (Vector3::new(xdd[0], xdd[1], xdd[2]), Vector3::new(xdd[3], xdd[4], xdd[5]));
-    let p = mp.r + d;
-    let c1 = mp.c + th.cross(&mp.c);
-    let j1 = mp.j + tilde(&th) * mp.j - mp.j * tilde(&th);
-    // acceleration of the axis point
-    let ap = a0 + fa * p + w2 * dd + ddd;
-    let fs = mp.m * (ap + fa * c1 + w2 * thd.cross(&mp.c) + thdd.cross(&mp.c));
-    let ms = p.cross(&fs) + (mp.m * c1).cross(&ap) + cross_moment(&j1, fa) + cross_moment(&mp.j, &(w2 * tilde(&thd))) + cross_moment(&mp.j, &tilde(&thdd));
-    (fs, ms)
-}
-
-/// The inertial resultant [force; moment] (6 rows) to first order as linear maps of n
-/// columns, row-major: Σ_b c_b (zeroth_b + Q_b q) + Σ_k ω_k G_k q̇ + H q̈ with c the field
-/// coefficients of the motion ([`field_coefficients`]).
-#[derive(Clone, Debug)]
-pub struct InertialMaps {
-    pub n: usize,
-    pub zeroth: [[f64; 6]; N_FIELD_BASIS],
-    /// Q_b, block b of 6 × n.
-    pub q: Vec<f64>,
-    /// G_k (ω = e_k), block k of 6 × n.
-    pub qd: Vec<f64>,
-    /// H, 6 × n.
-    pub qdd: Vec<f64>,
-}
-
-/// Steady rotation about the shaft at speed Ω (rad/s): ω = Ω (sin β_p, 0, cos β_p) in the
-/// coned root frame, and the centripetal acceleration of the root at hub radius e.
-pub fn steady_rotation(rotor: &super::blade::Rotor, speed: f64) -> HubMotion {
-    let (sb, cb) = rotor.precone.sin_cos();
-    let omega = speed * Vector3::new(sb, 0.0, cb);
-    let p_root = rotor.hub_radius * Vector3::new(cb, 0.0, -sb);
-    HubMotion { omega, omega_dot: Vector3::zeros(), acc: omega.cross(&omega.cross(&p_root)), gravity: Vector3::zeros() }
-}

@@ -1,24 +1,25 @@
 //! The pure blade model: no I/O, no FFI.
 //!
 //! Data flow: [`blade::Blade`] (validated physical data) → [`mesh::Mesh`] (elements and
-//! frames) → [`ffr::FfrModel`] (invariants of the floating-frame equations) →
-//! [`modal`] / [`campbell`] (linearised analysis around a steady hub motion).
+//! frames) → [`ffr::FfrModel`] (assembles the [`invariants::Invariants`] of the
+//! floating-frame equations once) → for any [`hub::HubMotion`] the one evaluation of K,
+//! G + D and Q₀ in [`invariants`]. [`loads`] projects the aero stations' loads, [`resultants`]
+//! gives the inertial root resultant as maps, and [`oracle`] holds the plain summations the
+//! tests check the fast paths against.
 
-pub mod aero;
-pub mod band;
 pub mod blade;
-pub mod campbell;
+pub mod damping;
 pub mod element;
-pub mod lanczos;
 pub mod ffr;
+pub mod hub;
+pub mod invariants;
+pub mod loads;
 pub mod mesh;
-pub mod dense;
-pub mod dynamics;
-pub mod modal;
-pub mod outputs;
+pub mod oracle;
+pub mod resultants;
 pub mod section;
-pub mod statics;
 
 pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
-pub use ffr::{steady_rotation, FfrModel, HubMotion, ModelOptions};
+pub use ffr::{FfrModel, ModelOptions};
+pub use hub::{steady_rotation, HubMotion};
 pub use section::Projection;

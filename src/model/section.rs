@@ -9,6 +9,8 @@
 //! which needs only the mass m, the first moment m c and the second moments J = ∫ρ u_A u_Aᵀ dA.
 //! No quadrature over the section is needed.
 
+use super::hub::Field;
+use crate::linalg::tilde;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// How inertial loads are projected onto the flexible DOFs.
@@ -41,11 +43,6 @@ impl std::fmt::Display for Projection {
     }
 }
 
-/// Cross-product matrix ṽ with ṽ w = v × w.
-pub fn tilde(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
 /// Mass properties of a section (per length) or of a concentrated mass (absolute), about a
 /// reference-axis point, resolved in the root frame.
 #[derive(Clone, Copy, Debug)]
@@ -58,41 +55,6 @@ pub struct MassPoint {
     pub c: Vector3<f64>,
     /// Second moments J = ∫ρ u_A u_Aᵀ dA (kg·m² or kg·m).
     pub j: Matrix3<f64>,
-}
-
-/// A uniform body-acceleration field b(u) = β − Ã u per unit mass, the steady load of the
-/// floating frame: β = g − a₀, Ã = ω̇̃ + ω̃ω̃.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Field {
-    pub beta: Vector3<f64>,
-    pub a: Matrix3<f64>,
-}
-
-/// Number of basis fields: 3 for β, 9 for the entries of Ã.
-pub const N_FIELD_BASIS: usize = 12;
-
-impl Field {
-    /// The basis field k: β = e_k for k < 3, Ã = e_i e_jᵀ with (i, j) = ((k−3)/3, (k−3)%3).
-    pub fn basis(k: usize) -> Field {
-        let mut f = Field { beta: Vector3::zeros(), a: Matrix3::zeros() };
-        if k < 3 {
-            f.beta[k] = 1.0;
-        } else {
-            f.a[((k - 3) / 3, (k - 3) % 3)] = 1.0;
-        }
-        f
-    }
-    /// Coefficients of this field in the basis of [`Field::basis`].
-    pub fn coefficients(&self) -> [f64; N_FIELD_BASIS] {
-        let mut c = [0.0; N_FIELD_BASIS];
-        c[..3].copy_from_slice(self.beta.as_slice());
-        for i in 0..3 {
-            for j in 0..3 {
-                c[3 + 3 * i + j] = self.a[(i, j)];
-            }
-        }
-        c
-    }
 }
 
 /// ∫ρ u × (L u) dA = Σᵢⱼ Jᵢⱼ eᵢ × (L eⱼ) for symmetric J: with N = L J this is

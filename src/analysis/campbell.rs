@@ -6,8 +6,7 @@
 //! shape matches it best (M-weighted MAC, greedy assignment), so a line stays with its mode
 //! where frequencies cross.
 
-use super::blade::Rotor;
-use super::ffr::{steady_rotation, FfrModel};
+use crate::model::{steady_rotation, FfrModel, Rotor};
 use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind, Weighted};
 use std::collections::BTreeMap;
 
@@ -110,12 +109,12 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
                     kind: m.kind,
                     points: vec![point(m, 1.0)],
                 });
-                last.push(Weighted::new(&model.mass, &m.shape));
+                last.push(Weighted::new(&model.inv.mass, &m.shape));
             }
             relabel(&mut lines, 0);
             continue;
         }
-        let weighted: Vec<Weighted> = cand.iter().map(|c| Weighted::new(&model.mass, &c.shape)).collect();
+        let weighted: Vec<Weighted> = cand.iter().map(|c| Weighted::new(&model.inv.mass, &c.shape)).collect();
         let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
         for (li, prev) in last.iter().enumerate() {
             for (ci, c) in weighted.iter().enumerate() {

@@ -7,8 +7,11 @@
 //!    frequency |Im s| / 2π and the damping ratio −Re s / |s|. Where G and D vanish the
 //!    undamped result is exact and the state space is skipped.
 
-use super::ffr::{DampingMatrix, FfrModel, HubMotion};
-use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use crate::linalg::eigen::{undamped_basis, EigenError, UndampedBasis};
+use crate::linalg::{Band, BandLu};
+use crate::model::invariants::Damping;
+use crate::model::{FfrModel, HubMotion};
+use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
 use faer::linalg::solvers::Solve;
 use faer::{c64, Mat, Par, Side};
 
@@ -20,6 +23,16 @@ pub enum ModalError {
     NoConvergence,
     #[error("the model has no free degrees of freedom")]
     Empty,
+}
+
+impl From<EigenError> for ModalError {
+    fn from(e: EigenError) -> Self {
+        match e {
+            EigenError::MassNotPositive => ModalError::MassNotPositive,
+            EigenError::NoConvergence => ModalError::NoConvergence,
+            EigenError::Empty => ModalError::Empty,
+        }
+    }
 }
 
 /// Dominant character of a mode shape.
@@ -75,42 +88,6 @@ pub struct Mode {
     pub kind: ModeKind,
 }
 
-/// Generalised symmetric eigenproblem K φ = λ M φ (M positive definite): eigenvalues
-/// ascending and M-orthonormal eigenvectors as columns.
-pub fn symmetric_eigen(k: &Mat<f64>, m: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), ModalError> {
-    let n = k.nrows();
-    if n == 0 {
-        return Err(ModalError::Empty);
-    }
-    let llt = m.llt(Side::Lower).map_err(|_| ModalError::MassNotPositive)?;
-    let l = llt.L();
-    // C = L⁻¹ K L⁻ᵀ
-    let mut c = k.clone();
-    solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
-    let mut ct = c.transpose().to_owned();
-    solve_lower_triangular_in_place(l, ct.as_mut(), Par::Seq);
-    let cs = Mat::from_fn(n, n, |i, j| 0.5 * (ct[(i, j)] + ct[(j, i)]));
-    let eig = cs.self_adjoint_eigen(Side::Lower).map_err(|_| ModalError::NoConvergence)?;
-    let lam: Vec<f64> = (0..n).map(|i| eig.S()[i]).collect();
-    let mut phi = eig.U().to_owned();
-    solve_upper_triangular_in_place(l.transpose(), phi.as_mut(), Par::Seq);
-    Ok((lam, phi))
-}
-
-/// D = M Φ diag(2ζωᵢ) Φᵀ M from the non-rotating modes of (K_s, M).
-pub fn modal_damping(model: &FfrModel, ratio: f64) -> Mat<f64> {
-    let m = model.mass.to_dense();
-    let n = model.n;
-    match symmetric_eigen(&model.k_s.to_dense(), &m) {
-        Ok((lam, phi)) => {
-            let mphi = &m * &phi;
-            let w = Mat::from_fn(n, n, |i, j| mphi[(i, j)] * 2.0 * ratio * lam[j].max(0.0).sqrt());
-            &w * mphi.transpose()
-        }
-        Err(_) => Mat::zeros(n, n),
-    }
-}
-
 /// Kinetic-energy shares of a mode shape, from nodal translations in the local frames and
 /// the rotation about the axis.
 pub fn fractions(model: &FfrModel, shape: &[c64]) -> Fractions {
@@ -143,7 +120,7 @@ pub struct Weighted {
 }
 
 impl Weighted {
-    pub fn new(m: &super::band::Band, shape: &[c64]) -> Weighted {
+    pub fn new(m: &Band, shape: &[c64]) -> Weighted {
         let n = shape.len();
         let re: Vec<f64> = shape.iter().map(|z| z.re).collect();
         let im: Vec<f64> = shape.iter().map(|z| z.im).collect();
@@ -172,8 +149,8 @@ pub fn mac(a: &Weighted, b: &Weighted) -> f64 {
 /// < 1e-3 (checked against the full basis in tests/modal_basis.rs). Damping couples the
 /// modes more widely than the gyroscopic terms alone, hence the larger basis for it.
 pub fn default_basis(model: &FfrModel, count: usize) -> usize {
-    let wanted = match model.damping {
-        DampingMatrix::None => (count + 4).max(14),
+    let wanted = match model.inv.damping {
+        Damping::None => (count + 4).max(14),
         _ => (count + 12).max(20),
     };
     model.n.min(wanted)
@@ -187,9 +164,9 @@ pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Ve
 /// As [`modes_at`] with an explicit basis size `basis` (clamped to 1..=n); `basis = n` solves
 /// the full state-space problem.
 ///
-/// The basis comes from the band Lanczos solver where it can vouch for its answer
-/// ([`super::lanczos`]), otherwise from the dense solver; both give the same modes to
-/// round-off (tests/modal_basis.rs compares them).
+/// The basis comes from the one source of undamped modes, [`undamped_basis`] (band Lanczos
+/// where it can vouch for its answer, otherwise the dense solver; both give the same modes to
+/// round-off, tests/modal_basis.rs compares them).
 pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basis: usize) -> Result<Vec<Mode>, ModalError> {
     let n = model.n;
     if n == 0 {
@@ -201,20 +178,18 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
     ks.scale(0.5);
     ks.axpy_transposed(0.5, &k);
     let g = model.gyroscopic(&motion.omega);
-    let undamped = matches!(model.damping, DampingMatrix::None);
-    if 3 * nb <= n {
-        if let Some(low) = super::lanczos::lowest_modes(&ks, &model.mass, nb) {
-            let (chat, mr) = banded_coupling(model, &g, &low);
-            return gyroscopic_stage(model, &low.lam, low.phi.as_ref(), &chat, &mr, undamped, count);
-        }
+    let undamped = model.inv.damping.is_none();
+    let basis = undamped_basis(&ks, &model.inv.mass, nb)?;
+    if let Some(k_factor) = &basis.k_factor {
+        let (chat, mr) = banded_coupling(model, &g, &basis, k_factor);
+        return gyroscopic_stage(model, &basis.lam, basis.phi.as_ref(), &chat, &mr, undamped, count);
     }
-    let m = model.mass.to_dense();
-    let (lam, phi) = symmetric_eigen(&ks.to_dense(), &m)?;
+    let UndampedBasis { lam, phi, .. } = basis;
     let mut c = g.to_dense();
-    match &model.damping {
-        DampingMatrix::None => {}
-        DampingMatrix::Band(d) => c += d.to_dense(),
-        DampingMatrix::Dense(d) => c += d,
+    match &model.inv.damping {
+        Damping::None => {}
+        Damping::Matrix(d) => c += d.to_dense(),
+        Damping::LowRank(d) => c += d.to_dense(),
     }
     let pb = phi.subcols(0, nb);
     let chat = pb.transpose() * &c * pb;
@@ -246,7 +221,7 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
 /// ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR only through Φ_T Λ_T⁻¹ Φ_Tᵀ = K⁻¹ − Φ Λ⁻¹ Φᵀ (K positive definite
 /// here), so ΔM = −(Cᵀ Φ)ᵀ K⁻¹ (C Φ) + Ĉ Λ⁻¹ Ĉ, exactly the full-basis value, from nb band
 /// solves.
-fn banded_coupling(model: &FfrModel, g: &super::band::Band, low: &super::lanczos::LowestModes) -> (Mat<f64>, Mat<f64>) {
+fn banded_coupling(model: &FfrModel, g: &Band, low: &UndampedBasis, k_factor: &BandLu) -> (Mat<f64>, Mat<f64>) {
     let n = model.n;
     let nb = low.lam.len();
     // all nb columns at once, stored row by row
@@ -254,27 +229,27 @@ fn banded_coupling(model: &FfrModel, g: &super::band::Band, low: &super::lanczos
     let (mut cphi, mut ctphi, mut tmp) = (vec![0.0; n * nb], vec![0.0; n * nb], vec![0.0; n * nb]);
     g.mul_rows(&phi_rows, &mut cphi, nb, false);
     g.mul_rows(&phi_rows, &mut ctphi, nb, true);
-    match &model.damping {
-        DampingMatrix::None => {}
-        DampingMatrix::Band(d) => {
+    match &model.inv.damping {
+        Damping::None => {}
+        Damping::Matrix(d) => {
             d.mul_rows(&phi_rows, &mut tmp, nb, false);
             cphi.iter_mut().zip(&tmp).for_each(|(a, b)| *a += b);
             d.mul_rows(&phi_rows, &mut tmp, nb, true);
             ctphi.iter_mut().zip(&tmp).for_each(|(a, b)| *a += b);
         }
-        DampingMatrix::Dense(d) => {
-            let dphi = d * &low.phi;
-            let dtphi = d.transpose() * &low.phi;
+        Damping::LowRank(d) => {
+            // symmetric: D Φ = Dᵀ Φ
+            let dphi = d.mul_mat(low.phi.as_ref());
             for k in 0..n * nb {
                 cphi[k] += dphi[(k / nb, k % nb)];
-                ctphi[k] += dtphi[(k / nb, k % nb)];
+                ctphi[k] += dphi[(k / nb, k % nb)];
             }
         }
     }
     let view = |v: &[f64]| faer::MatRef::from_row_major_slice(v, n, nb).to_owned();
     let c_phi = view(&cphi);
     let chat = low.phi.transpose() * &c_phi;
-    low.k_factor.solve_rows(&mut cphi, nb); // K⁻¹ C Φ
+    k_factor.solve_rows(&mut cphi, nb); // K⁻¹ C Φ
     let wy = view(&ctphi).transpose() * view(&cphi);
     let mr = Mat::from_fn(nb, nb, |i, k| {
         let back: f64 = (0..nb).map(|t| chat[(i, t)] * chat[(t, k)] / low.lam[t]).sum();

@@ -1,6 +1,8 @@
 //! Small dense matrices for the modal form (N ≤ a few dozen): row-major storage, LU with
 //! partial pivoting into preallocated storage, no allocation after construction.
 
+use super::band::SingularPivot;
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Dense {
     n: usize,
@@ -54,7 +56,7 @@ impl DenseLu {
     pub fn new(n: usize) -> DenseLu {
         DenseLu { lu: Dense::zeros(n), piv: vec![0; n] }
     }
-    pub fn factor(&mut self, a: &Dense) -> Result<(), super::band::SingularPivot> {
+    pub fn factor(&mut self, a: &Dense) -> Result<(), SingularPivot> {
         let n = a.n;
         self.lu.data.copy_from_slice(&a.data);
         let scale = a.data.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -69,7 +71,7 @@ impl DenseLu {
             }
             let piv = d[k * n + k];
             if !(piv.abs() > 1e-14 * scale) || !piv.is_finite() {
-                return Err(super::band::SingularPivot { index: k, value: piv });
+                return Err(SingularPivot { index: k, value: piv });
             }
             for i in k + 1..n {
                 let l = d[i * n + k] / piv;

@@ -1,6 +1,6 @@
 //! Static (steady) deflection: K(motion) q = Q₀(motion) + Q_e.
 
-use super::ffr::{FfrModel, HubMotion};
+use crate::model::{FfrModel, HubMotion};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 

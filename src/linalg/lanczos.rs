@@ -15,7 +15,8 @@
 //! speed is singular or indefinite (a hinged lag mode, a divergent one) takes the dense
 //! path.
 
-use super::band::{dot, Band, BandLu};
+use super::band::{Band, BandLu};
+use super::small::dot;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, ColMut, ColRef, Mat, Par, Side};
 

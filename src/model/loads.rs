@@ -1,5 +1,6 @@
-//! Aerodynamic stations: projection of distributed loads onto the flexible DOFs, their root
-//! resultants, and the motion of each station's load point.
+//! External loads: the projection of the aero stations' distributed loads (and of point or
+//! distributed loads given as functions) onto the flexible DOFs, their root resultant as
+//! maps, and the motion of each station's load point as maps.
 //!
 //! The host gives, at N stations, a force f_j (N/m) and a moment m_j (N·m/m) per length in the
 //! root frame. Between stations they are interpolated linearly in arc length, and held
@@ -10,30 +11,31 @@
 use super::blade::AeroLayout;
 use super::element::{self, Mat6x12, GAUSS};
 use super::ffr::FfrModel;
-use super::section::{tilde, Projection};
+use super::section::Projection;
+use crate::linalg::tilde;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// One integration point of the load distribution.
 #[derive(Clone, Debug)]
-struct LoadPoint {
-    map: [Option<usize>; 12],
-    shape: Mat6x12,
+pub(crate) struct LoadPoint {
+    pub(crate) map: [Option<usize>; 12],
+    pub(crate) shape: Mat6x12,
     /// Undeformed load point r + u_e (root frame) (m).
-    point: Vector3<f64>,
+    pub(crate) point: Vector3<f64>,
     /// Offset u_e (root frame) (m).
-    offset: Vector3<f64>,
+    pub(crate) offset: Vector3<f64>,
     /// Interpolation: (station, weight × quadrature weight) pairs.
-    stations: [(usize, f64); 2],
+    pub(crate) stations: [(usize, f64); 2],
 }
 
 /// Output rows for one station.
 #[derive(Clone, Debug)]
-struct StationRows {
-    map: [Option<usize>; 12],
+pub(crate) struct StationRows {
+    pub(crate) map: [Option<usize>; 12],
     /// Displacement of the load point: [I, −ũ_e] Ŝ (3 × 12).
-    disp: SMatrix<f64, 3, 12>,
+    pub(crate) disp: SMatrix<f64, 3, 12>,
     /// Section rotation S_rot (3 × 12).
-    rot: SMatrix<f64, 3, 12>,
+    pub(crate) rot: SMatrix<f64, 3, 12>,
 }
 
 /// Precomputed aero projection and outputs for a model.
@@ -43,8 +45,8 @@ pub struct AeroModel {
     n: usize,
     /// B (n × 6N, column-major): Q_e = B [f₁; m₁; …; f_N; m_N].
     b: Vec<f64>,
-    points: Vec<LoadPoint>,
-    rows: Vec<StationRows>,
+    pub(crate) points: Vec<LoadPoint>,
+    pub(crate) rows: Vec<StationRows>,
 }
 
 fn hat(layout: &AeroLayout, s: f64) -> [(usize, f64); 2] {
@@ -144,50 +146,9 @@ impl AeroModel {
         &self.b
     }
 
-    /// q_e += B loads, loads = [f₁; m₁; …] (6N).
-    pub fn add_projection(&self, loads: &[f64], q: &mut [f64]) {
-        for (c, l) in loads.iter().enumerate() {
-            if *l != 0.0 {
-                let col = &self.b[c * self.n..(c + 1) * self.n];
-                for (x, bc) in q.iter_mut().zip(col) {
-                    *x += l * bc;
-                }
-            }
-        }
-    }
-
-    /// Resultant force and moment about the root origin of the aero loads on the deformed
-    /// blade (first order in q): Σ w [f; (p + d + θ × u_e) × f + m].
-    pub fn resultant(&self, q: &[f64], loads: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
-        let mut f_tot = Vector3::zeros();
-        let mut m_tot = Vector3::zeros();
-        for p in &self.points {
-            let mut f = Vector3::zeros();
-            let mut m = Vector3::zeros();
-            for (j, w) in p.stations {
-                f += w * Vector3::new(loads[6 * j], loads[6 * j + 1], loads[6 * j + 2]);
-                m += w * Vector3::new(loads[6 * j + 3], loads[6 * j + 4], loads[6 * j + 5]);
-            }
-            if f == Vector3::zeros() && m == Vector3::zeros() {
-                continue;
-            }
-            let mut x = nalgebra::Vector6::zeros();
-            for a in 0..12 {
-                if let Some(i) = p.map[a] {
-                    x += p.shape.column(a) * q[i];
-                }
-            }
-            let d = Vector3::new(x[0], x[1], x[2]);
-            let th = Vector3::new(x[3], x[4], x[5]);
-            f_tot += f;
-            m_tot += (p.point + d + th.cross(&p.offset)).cross(&f) + m;
-        }
-        (f_tot, m_tot)
-    }
-
     /// The resultant as maps per station j: Σ wⱼ of its interpolation weights, Σ wⱼ P of
     /// the load points, and the 3 × n map Σ wⱼ (d + θ × u_e) of their displacement, so that
-    /// force = Σⱼ wⱼ fⱼ and moment = Σⱼ (Pⱼ + Uⱼ q) × fⱼ + wⱼ mⱼ, exactly [`Self::resultant`].
+    /// force = Σⱼ wⱼ fⱼ and moment = Σⱼ (Pⱼ + Uⱼ q) × fⱼ + wⱼ mⱼ, exactly the summation `AeroModel::resultant` of [`super::oracle`].
     pub fn resultant_maps(&self) -> (Vec<f64>, Vec<Vector3<f64>>, Vec<f64>) {
         let (n, ns) = (self.n, self.station_count());
         let (mut w, mut pw, mut u) = (vec![0.0; ns], vec![Vector3::zeros(); ns], vec![0.0; ns * 3 * n]);
@@ -215,7 +176,7 @@ impl AeroModel {
     }
 
     /// Per station j, the 3 × n maps of its load point's displacement and rotation (rows
-    /// 3j..3j+3 of each), as [`Self::station_motion`].
+    /// 3j..3j+3 of each), as `AeroModel::station_motion` of [`super::oracle`].
     pub fn motion_maps(&self) -> (Vec<f64>, Vec<f64>) {
         let (n, ns) = (self.n, self.station_count());
         let (mut d, mut r) = (vec![0.0; ns * 3 * n], vec![0.0; ns * 3 * n]);
@@ -231,17 +192,47 @@ impl AeroModel {
         (d, r)
     }
 
-    /// Displacement (m), velocity (m/s) and rotation (rad) of station j's load point, root frame.
-    pub fn station_motion(&self, j: usize, q: &[f64], qd: &[f64]) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let r = &self.rows[j];
-        let (mut d, mut v, mut th) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-        for a in 0..12 {
-            if let Some(i) = r.map[a] {
-                d += r.disp.column(a) * q[i];
-                v += r.disp.column(a) * qd[i];
-                th += r.rot.column(a) * q[i];
+
+}
+
+/// Point and distributed loads given as functions of arc length (tests, statics).
+impl FfrModel {
+    /// Projection of a force f (N) and moment m (N·m) applied at arc length s, at offset
+    /// (ξ, η) in the section axes: Q = Ŝᵀ [f; u_e × f + m]. With the translational
+    /// projection the offset is ignored.
+    pub fn point_load(&self, s: f64, offset: [f64; 2], force: Vector3<f64>, moment: Vector3<f64>) -> Vec<f64> {
+        let mut q = vec![0.0; self.n];
+        self.add_point_load(&mut q, s, offset, force, moment);
+        q
+    }
+
+    /// Adds the projection of a point load to q (see [`FfrModel::point_load`]).
+    pub fn add_point_load(&self, q: &mut [f64], s: f64, offset: [f64; 2], force: Vector3<f64>, moment: Vector3<f64>) {
+        let (e, sig) = self.mesh.locate(s);
+        let el = &self.mesh.elements[e];
+        let sh = element::shape_global(&element::shape_local(sig, el.length), &el.frame0);
+        let fr = el.frame(self.mesh.section_at(s).twist);
+        let u = offset[0] * fr.column(1) + offset[1] * fr.column(2);
+        let arm = if self.options.projection == Projection::Complemented { u.cross(&force) } else { Vector3::zeros() };
+        let mut v = nalgebra::Vector6::zeros();
+        v.fixed_rows_mut::<3>(0).copy_from(&force);
+        v.fixed_rows_mut::<3>(3).copy_from(&(arm + moment));
+        let x = sh.transpose() * v;
+        FfrModel::scatter_vec(q, &self.map(e), &x);
+    }
+
+    /// Projection of distributed loads: `load(s)` returns the force (N/m) and moment (N·m/m)
+    /// per length at arc length s, applied at section offset `offset(s)`.
+    pub fn distributed_load(&self, load: impl Fn(f64) -> (Vector3<f64>, Vector3<f64>), offset: impl Fn(f64) -> [f64; 2]) -> Vec<f64> {
+        let mut q = vec![0.0; self.n];
+        for el in &self.mesh.elements {
+            for (sig, w) in GAUSS {
+                let s = el.arc(sig);
+                let (f, m) = load(s);
+                self.add_point_load(&mut q, s, offset(s), f * (w * el.length), m * (w * el.length));
             }
         }
-        (d, v, th)
+        q
     }
+
 }

@@ -4,16 +4,16 @@
 //! Summing the inertial resultant over every mass sample and the aero resultant over every
 //! load point costs far more than a time step of the modal form. Both are, to the first order
 //! in the deformation that the model keeps, linear in (q, q̇, q̈) with coefficients linear in
-//! the hub motion and the station loads ([`super::ffr::InertialMaps`],
-//! [`super::aero::AeroModel::resultant_maps`]); the motion outputs are linear in q and q̇.
+//! the hub motion and the station loads ([`crate::model::resultants::InertialMaps`],
+//! [`AeroModel::resultant_maps`]); the motion outputs are linear in q and q̇.
 //! The maps are built once for nodal coordinates and, in modal form, multiplied by Φ, so an
 //! evaluation costs a few dot products of the coordinate length and never rebuilds q = Φη.
 
-use super::aero::AeroModel;
-use super::band::dot;
-use super::dynamics::Outputs;
-use super::ffr::{FfrModel, HubMotion};
-use super::section::N_FIELD_BASIS;
+use super::signals::{Outputs, StationLoads};
+use crate::linalg::{dot, project_rows};
+use crate::model::hub::N_FIELD_BASIS;
+use crate::model::loads::AeroModel;
+use crate::model::{FfrModel, HubMotion};
 use nalgebra::Vector3;
 
 #[derive(Clone, Debug)]
@@ -31,19 +31,6 @@ pub struct OutputMap {
     tip: Vec<f64>,
     station_disp: Vec<f64>,
     station_rot: Vec<f64>,
-}
-
-/// Rows (each n long, row-major) times Φ (n × m, column-major): the same rows, m long.
-pub(crate) fn project(rows: &[f64], n: usize, phi: &[f64], m: usize) -> Vec<f64> {
-    let count = rows.len() / n;
-    let mut out = vec![0.0; count * m];
-    for r in 0..count {
-        let row = &rows[r * n..(r + 1) * n];
-        for j in 0..m {
-            out[r * m + j] = dot(row, &phi[j * n..(j + 1) * n]);
-        }
-    }
-    out
 }
 
 impl OutputMap {
@@ -79,7 +66,7 @@ impl OutputMap {
     /// The same maps for modal coordinates η with q = Φη, Φ (n × m) stored column by column.
     pub fn projected(&self, phi: &[f64], m: usize) -> OutputMap {
         let n = self.m;
-        let p = |rows: &[f64]| project(rows, n, phi, m);
+        let p = |rows: &[f64]| project_rows(rows, n, phi, m);
         OutputMap {
             m,
             stations: self.stations,
@@ -96,15 +83,15 @@ impl OutputMap {
         }
     }
 
-    /// Evaluates every output for the hub motion, the packed station loads
-    /// [f₁; m₁; …] and the coordinates x, ẋ, ẍ (no allocation).
-    pub fn evaluate(&self, motion: &HubMotion, loads: &[f64], x: &[f64], v: &[f64], a: &[f64], out: &mut Outputs) {
+    /// Evaluates every output for the hub motion, the station loads and the coordinates
+    /// x, ẋ, ẍ (no allocation).
+    pub fn evaluate<L: StationLoads + ?Sized>(&self, motion: &HubMotion, loads: &L, x: &[f64], v: &[f64], a: &[f64], out: &mut Outputs) {
         let m = self.m;
         let row = |maps: &[f64], r: usize, y: &[f64]| dot(&maps[r * m..(r + 1) * m], y);
         let vec3 = |maps: &[f64], r0: usize, y: &[f64]| Vector3::new(row(maps, r0, y), row(maps, r0 + 1, y), row(maps, r0 + 2, y));
         // inertial resultant [force; moment]
         let mut inertial = [0.0; 6];
-        let c = super::ffr::field_coefficients(motion);
+        let c = motion.field().coefficients();
         for (b, cb) in c.iter().enumerate() {
             if *cb != 0.0 {
                 for (r, acc) in inertial.iter_mut().enumerate() {
@@ -126,8 +113,7 @@ impl OutputMap {
         // aero resultant
         let (mut fe, mut me) = (Vector3::zeros(), Vector3::zeros());
         for j in 0..self.stations {
-            let f = Vector3::new(loads[6 * j], loads[6 * j + 1], loads[6 * j + 2]);
-            let mj = Vector3::new(loads[6 * j + 3], loads[6 * j + 4], loads[6 * j + 5]);
+            let (f, mj) = loads.station(j);
             if f == Vector3::zeros() && mj == Vector3::zeros() {
                 continue;
             }

@@ -4,22 +4,8 @@
 //! is banded with kd = 11 (two nodes of six DOFs). Linear combinations of invariants, the
 //! operation evaluated for every new hub motion, cost O(n·kd).
 
+use super::small::dot;
 use faer::Mat;
-
-/// Dot product with four independent partial sums: the compiler can vectorise it, which it
-/// may not do for a single running sum (floating-point addition is not associative).
-#[inline]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
-}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Band {

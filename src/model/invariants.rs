@@ -1,0 +1,130 @@
+//! The invariants of the flexible equations and their one evaluation for a hub motion.
+//!
+//! With the frame's motion prescribed, the flexible DOFs obey (docs/theory.md §5–6)
+//!
+//!   M_ff q̈ + (G(ω) + D) q̇ + K(ω, ω̇, a₀, g) q = Q₀ + Q_e,
+//!
+//!   K  = K_s + Σₖ cₖ K_geo,k + Σᵢⱼ Ãᵢⱼ Pᵢⱼ,   G = 2 Σᵢⱼ ω̃ᵢⱼ Pᵢⱼ,   Q₀ = Σₖ cₖ Q_k,
+//!
+//! Pᵢⱼ = ∫ρ Sᵢᵀ Sⱼ dV (rows i, j of the complemented S), cₖ the coefficients of the body-force
+//! field in its basis ([`super::hub::Field`]). Everything a new motion changes is a weighted
+//! sum of stored matrices: [`Invariants`] holds them in any [`Matrix`] storage (band for the
+//! nodal model, dense for its modal reduction), and these functions are the only place where
+//! K, G + D and Q₀ are formed — for the analyses and for the time integration alike.
+
+use super::hub::{HubMotion, N_FIELD_BASIS};
+use crate::linalg::{tilde, LowRank, Matrix};
+use nalgebra::Vector3;
+
+/// Damping of the flexible DOFs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Damping<M> {
+    None,
+    /// A matrix in the invariants' own storage (stiffness-proportional β K_s, or a modal
+    /// damping projected on a reduced basis).
+    Matrix(M),
+    /// Modal damping of the nodal model, U diag(c) Uᵀ: full, not banded, so it is kept
+    /// factored and applied by the analyses through its own products.
+    LowRank(LowRank),
+}
+
+impl<M> Damping<M> {
+    pub fn is_none(&self) -> bool {
+        matches!(self, Damping::None)
+    }
+}
+
+/// The invariants of the flexible equations in one storage.
+#[derive(Clone, Debug)]
+pub struct Invariants<M> {
+    /// M_ff = ∫ρ SᵀS dV (complemented S).
+    pub mass: M,
+    /// Structural stiffness K_s.
+    pub k_s: M,
+    /// Pᵢⱼ (index 3i + j) with the chosen projection.
+    pub p: Vec<M>,
+    /// K_σ,k + K_θ,k, geometric stiffness of basis field k.
+    pub k_geo: Vec<M>,
+    /// Q_k, steady load of basis field k.
+    pub q_field: Vec<Vec<f64>>,
+    pub damping: Damping<M>,
+}
+
+impl<M: Matrix> Invariants<M> {
+    /// K = K_s + Σ cₖ K_geo,k + Σ Ãᵢⱼ Pᵢⱼ for the motion, into `k` (no allocation).
+    pub fn stiffness_into(&self, motion: &HubMotion, k: &mut M) {
+        let field = motion.field();
+        let c = field.coefficients();
+        let mut terms: [(f64, &M); 1 + N_FIELD_BASIS + 9] = [(1.0, &self.k_s); 1 + N_FIELD_BASIS + 9];
+        for (t, (ck, kg)) in terms[1..=N_FIELD_BASIS].iter_mut().zip(c.iter().zip(&self.k_geo)) {
+            *t = (*ck, kg);
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                terms[1 + N_FIELD_BASIS + 3 * i + j] = (field.a[(i, j)], &self.p[3 * i + j]);
+            }
+        }
+        k.set_combination(&terms);
+    }
+
+    /// G(ω) = 2 Σ ω̃ᵢⱼ Pᵢⱼ, plus D where `with_damping` and the damping is a matrix of this
+    /// storage (a [`Damping::LowRank`] term is the caller's to add), into `c`.
+    pub fn coupling_into(&self, omega: &Vector3<f64>, with_damping: bool, c: &mut M) {
+        let w = tilde(omega);
+        let mut terms: [(f64, &M); 10] = [(0.0, &self.k_s); 10];
+        for i in 0..3 {
+            for j in 0..3 {
+                terms[3 * i + j] = (2.0 * w[(i, j)], &self.p[3 * i + j]);
+            }
+        }
+        if let (true, Damping::Matrix(d)) = (with_damping, &self.damping) {
+            terms[9] = (1.0, d);
+        }
+        c.set_combination(&terms);
+    }
+
+    /// Q₀ = Σ cₖ Q_k, the steady load of the motion's body-force field, into `q`.
+    pub fn steady_load_into(&self, motion: &HubMotion, q: &mut [f64]) {
+        let c = motion.field().coefficients();
+        q.iter_mut().for_each(|x| *x = 0.0);
+        for (ck, qk) in c.iter().zip(&self.q_field) {
+            if *ck != 0.0 {
+                q.iter_mut().zip(qk).for_each(|(x, y)| *x += ck * y);
+            }
+        }
+    }
+
+    /// K of the motion in new storage.
+    pub fn stiffness(&self, motion: &HubMotion) -> M {
+        let mut k = self.k_s.zeros_like();
+        self.stiffness_into(motion, &mut k);
+        k
+    }
+
+    /// G(ω) in new storage (no damping).
+    pub fn gyroscopic(&self, omega: &Vector3<f64>) -> M {
+        let mut g = self.k_s.zeros_like();
+        self.coupling_into(omega, false, &mut g);
+        g
+    }
+
+    /// Q₀ of the motion in a new vector.
+    pub fn steady_load(&self, motion: &HubMotion) -> Vec<f64> {
+        let mut q = vec![0.0; self.q_field.first().map(|v| v.len()).unwrap_or(0)];
+        self.steady_load_into(motion, &mut q);
+        q
+    }
+
+    /// The same invariants in another storage: every matrix through `matrix`, every load
+    /// vector through `vector`, the damping through `damping` (e.g. Φᵀ · Φ for a modal basis).
+    pub fn map<N>(&self, matrix: impl Fn(&M) -> N, vector: impl Fn(&[f64]) -> Vec<f64>, damping: impl Fn(&Damping<M>) -> Damping<N>) -> Invariants<N> {
+        Invariants {
+            mass: matrix(&self.mass),
+            k_s: matrix(&self.k_s),
+            p: self.p.iter().map(&matrix).collect(),
+            k_geo: self.k_geo.iter().map(&matrix).collect(),
+            q_field: self.q_field.iter().map(|v| vector(v)).collect(),
+            damping: damping(&self.damping),
+        }
+    }
+}

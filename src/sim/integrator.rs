@@ -1,0 +1,189 @@
+//! The generalised-α integrator (Chung & Hulbert 1993) over any matrix storage.
+//!
+//! With spectral radius ρ∞ at infinite frequency: α_m = (2ρ∞ − 1)/(ρ∞ + 1),
+//! α_f = ρ∞/(ρ∞ + 1), γ = ½ − α_m + α_f, β = ¼(1 − α_m + α_f)². The iteration matrix
+//! S = (1 − α_m) M + (1 − α_f) γ h C + (1 − α_f) β h² K is factorised only when K, C or h
+//! change. A step does three matrix–vector products and one solve in preallocated storage.
+//!
+//! The state (x, v, a) is kept apart from the scratch vectors, so that saving, restoring and
+//! serialising a state touch nothing else. K, C and the steady load come from the one
+//! evaluation of the invariants ([`Invariants`]); the integrator only holds their values.
+
+use crate::linalg::{Factor, Matrix, SingularPivot};
+use crate::model::invariants::Invariants;
+use crate::model::HubMotion;
+
+/// Generalised-α coefficients.
+#[derive(Clone, Copy, Debug)]
+pub struct Params {
+    pub am: f64,
+    pub af: f64,
+    pub gamma: f64,
+    pub beta: f64,
+}
+
+impl Params {
+    pub fn new(rho: f64) -> Params {
+        let am = (2.0 * rho - 1.0) / (rho + 1.0);
+        let af = rho / (rho + 1.0);
+        let gamma = 0.5 - am + af;
+        Params { am, af, gamma, beta: 0.25 * (1.0 - am + af).powi(2) }
+    }
+}
+
+/// Coordinates x, their rates v and accelerations a.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    pub x: Vec<f64>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+}
+
+impl State {
+    pub fn zeros(m: usize) -> State {
+        State { x: vec![0.0; m], v: vec![0.0; m], a: vec![0.0; m] }
+    }
+    pub fn copy_from(&mut self, o: &State) {
+        self.x.copy_from_slice(&o.x);
+        self.v.copy_from_slice(&o.v);
+        self.a.copy_from_slice(&o.a);
+    }
+}
+
+/// Work vectors of a step.
+#[derive(Clone, Debug)]
+struct Scratch {
+    r: Vec<f64>,
+    t1: Vec<f64>,
+    t2: Vec<f64>,
+}
+
+/// The integrator over one storage type: the current K, C and loads, the factorisations,
+/// the state and the scratch.
+#[derive(Clone)]
+pub struct Core<M, F> {
+    pub m: usize,
+    k: M,
+    c: M,
+    s: M,
+    lu: F,
+    mass_lu: F,
+    /// Steady load Q₀ of the current motion.
+    f0: Vec<f64>,
+    /// Total load f = Q₀ + B loads.
+    f: Vec<f64>,
+    pub state: State,
+    /// A copy of the state to return to when a step fails.
+    saved: State,
+    scratch: Scratch,
+}
+
+impl<M: Matrix, F: Factor<M>> Core<M, F> {
+    /// Storage for the invariants `inv` of m coordinates, with M factorised.
+    pub fn new(inv: &Invariants<M>, m: usize) -> Result<Self, SingularPivot> {
+        let mut mass_lu = F::for_matrix(&inv.mass);
+        mass_lu.factor_from(&inv.mass)?;
+        Ok(Core {
+            m,
+            k: inv.mass.zeros_like(),
+            c: inv.mass.zeros_like(),
+            s: inv.mass.zeros_like(),
+            lu: F::for_matrix(&inv.mass),
+            mass_lu,
+            f0: vec![0.0; m],
+            f: vec![0.0; m],
+            state: State::zeros(m),
+            saved: State::zeros(m),
+            scratch: Scratch { r: vec![0.0; m], t1: vec![0.0; m], t2: vec![0.0; m] },
+        })
+    }
+
+    /// Keeps a copy of the state (no allocation).
+    pub fn save(&mut self) {
+        self.saved.copy_from(&self.state);
+    }
+
+    /// Returns to the state of the last [`Self::save`].
+    pub fn restore(&mut self) {
+        self.state.copy_from(&self.saved);
+    }
+
+    /// K, C = G + D and the steady load Q₀ of a hub motion.
+    pub fn set_motion(&mut self, inv: &Invariants<M>, motion: &HubMotion) {
+        inv.stiffness_into(motion, &mut self.k);
+        inv.coupling_into(&motion.omega, true, &mut self.c);
+        inv.steady_load_into(motion, &mut self.f0);
+    }
+
+    /// f = Q₀ + Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and
+    /// their values.
+    pub fn set_loads<'a>(&mut self, columns: &[f64], loads: impl Iterator<Item = &'a f64>) {
+        self.f.copy_from_slice(&self.f0);
+        let m = self.m;
+        for (col, l) in loads.enumerate() {
+            if *l != 0.0 {
+                for (x, b) in self.f.iter_mut().zip(&columns[col * m..(col + 1) * m]) {
+                    *x += l * b;
+                }
+            }
+        }
+    }
+
+    /// Factorises S for the step h.
+    pub fn factor(&mut self, inv: &Invariants<M>, p: &Params, h: f64) -> Result<(), SingularPivot> {
+        let terms = [(1.0 - p.am, &inv.mass), ((1.0 - p.af) * p.gamma * h, &self.c), ((1.0 - p.af) * p.beta * h * h, &self.k)];
+        self.s.set_combination(&terms);
+        self.lu.factor_from(&self.s)
+    }
+
+    /// x = K⁻¹ f, v = 0: the steady deflection under the current loads (the factor of S is
+    /// left as it was).
+    pub fn steady(&mut self) -> Result<(), SingularPivot> {
+        let mut lu = self.lu.clone();
+        lu.factor_from(&self.k)?;
+        self.state.x.copy_from_slice(&self.f);
+        lu.solve_in_place(&mut self.state.x);
+        self.state.v.iter_mut().for_each(|x| *x = 0.0);
+        Ok(())
+    }
+
+    /// a = M⁻¹ (f − C v − K x).
+    pub fn consistent_acceleration(&mut self) {
+        let (st, sc) = (&mut self.state, &mut self.scratch);
+        self.k.mul_vec(&st.x, &mut sc.t1);
+        self.c.mul_vec(&st.v, &mut sc.t2);
+        for i in 0..self.m {
+            st.a[i] = self.f[i] - sc.t1[i] - sc.t2[i];
+        }
+        self.mass_lu.solve_in_place(&mut st.a);
+    }
+
+    /// One step of length h (S factorised for h).
+    pub fn step(&mut self, inv: &Invariants<M>, p: &Params, h: f64) {
+        let (am, af, g, b) = (p.am, p.af, p.gamma, p.beta);
+        let (st, sc) = (&mut self.state, &mut self.scratch);
+        // x̃ = x + (1 − α_f)(h v + h²(½ − β) a), ṽ = v + (1 − α_f) h (1 − γ) a
+        for i in 0..self.m {
+            sc.t1[i] = st.x[i] + (1.0 - af) * (h * st.v[i] + h * h * (0.5 - b) * st.a[i]);
+            sc.t2[i] = st.v[i] + (1.0 - af) * h * (1.0 - g) * st.a[i];
+        }
+        // r = f − α_m M a − C ṽ − K x̃
+        self.k.mul_vec(&sc.t1, &mut sc.r);
+        sc.t1.copy_from_slice(&sc.r);
+        self.c.mul_vec(&sc.t2, &mut sc.r);
+        for i in 0..self.m {
+            sc.t1[i] += sc.r[i];
+        }
+        inv.mass.mul_vec(&st.a, &mut sc.r);
+        for i in 0..self.m {
+            sc.r[i] = self.f[i] - am * sc.r[i] - sc.t1[i];
+        }
+        self.lu.solve_in_place(&mut sc.r);
+        for i in 0..self.m {
+            let an = sc.r[i];
+            st.x[i] += h * st.v[i] + h * h * ((0.5 - b) * st.a[i] + b * an);
+            st.v[i] += h * ((1.0 - g) * st.a[i] + g * an);
+            st.a[i] = an;
+        }
+    }
+}

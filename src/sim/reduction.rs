@@ -1,0 +1,92 @@
+//! The modal form: q = Φ η with the first N undamped modes at a reference speed, and the
+//! invariants projected on them, Φᵀ A Φ (dense N × N) and Φᵀ b.
+//!
+//! The basis comes from the one source of undamped modes (`linalg::eigen::undamped_basis`),
+//! the same as the Campbell analysis uses; the projected invariants are evaluated for a hub
+//! motion by the same weighted sums as the nodal ones (`model::invariants`).
+
+use super::options::DynamicsError;
+use crate::linalg::eigen::undamped_basis;
+use crate::linalg::{project_rows, Band, Dense};
+use crate::model::invariants::{Damping, Invariants};
+use crate::model::FfrModel;
+use crate::model::HubMotion;
+
+/// The reduced model: projected invariants and the basis Φ (n × N, column by column).
+pub struct Reduction {
+    pub inv: Invariants<Dense>,
+    pub phi: Vec<f64>,
+    pub modes: usize,
+}
+
+/// N × N projection Φᵀ A Φ of a band matrix.
+fn project_band(a: &Band, phi: &[f64], n: usize, m: usize) -> Dense {
+    let mut out = Dense::zeros(m);
+    let mut col = vec![0.0; n];
+    let mut acol = vec![0.0; n];
+    for j in 0..m {
+        col.copy_from_slice(&phi[j * n..(j + 1) * n]);
+        a.mul_vec(&col, &mut acol);
+        for i in 0..m {
+            let v: f64 = phi[i * n..(i + 1) * n].iter().zip(&acol).map(|(x, y)| x * y).sum();
+            out.set(i, j, v);
+        }
+    }
+    out
+}
+
+impl Reduction {
+    /// The first `modes` undamped modes of the model linearised at `reference` and the
+    /// invariants projected on them.
+    pub fn new(model: &FfrModel, reference: &HubMotion, modes: usize) -> Result<Reduction, DynamicsError> {
+        let n = model.n;
+        if modes == 0 || modes > n {
+            return Err(DynamicsError::Modes { got: modes, max: n });
+        }
+        let k = model.stiffness(reference);
+        let mut ks = k.clone();
+        ks.scale(0.5);
+        ks.axpy_transposed(0.5, &k);
+        let basis = undamped_basis(&ks, &model.inv.mass, modes).map_err(|e| DynamicsError::Modal(e.to_string()))?;
+        let mut phi = vec![0.0; n * modes];
+        for j in 0..modes {
+            for i in 0..n {
+                phi[j * n + i] = basis.phi[(i, j)];
+            }
+        }
+        let phi_m = basis.phi.subcols(0, modes);
+        let inv = model.inv.map(
+            |a| project_band(a, &phi, n, modes),
+            |v| project_rows(v, n, &phi, modes),
+            |d| match d {
+                Damping::None => Damping::None,
+                Damping::Matrix(b) => Damping::Matrix(project_band(b, &phi, n, modes)),
+                Damping::LowRank(l) => {
+                    let p = l.project(phi_m);
+                    let mut out = Dense::zeros(modes);
+                    for i in 0..modes {
+                        for j in 0..modes {
+                            out.set(i, j, p[(i, j)]);
+                        }
+                    }
+                    Damping::Matrix(out)
+                }
+            },
+        );
+        Ok(Reduction { inv, phi, modes })
+    }
+
+    /// Φᵀ of every n-long column stored one after the other (the aero projection B).
+    pub fn project_columns(&self, columns: &[f64], n: usize) -> Vec<f64> {
+        project_rows(columns, n, &self.phi, self.modes)
+    }
+
+    /// q = Φ η.
+    pub fn expand(&self, eta: &[f64], n: usize) -> Vec<f64> {
+        let mut q = vec![0.0; n];
+        for (j, e) in eta.iter().enumerate() {
+            q.iter_mut().zip(&self.phi[j * n..(j + 1) * n]).for_each(|(x, p)| *x += p * e);
+        }
+        q
+    }
+}

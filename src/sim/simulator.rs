@@ -1,0 +1,294 @@
+//! The blade's time integrator under prescribed hub motion and aero loads.
+//!
+//! Inputs are held constant over a communication step (zero-order hold), so K, C and the
+//! load are evaluated once per communication step from the invariants (only what changed:
+//! K and C when the hub motion changes, the load when the motion or the station loads do);
+//! the step is cut into equal internal steps h ≤ h_max that land exactly on its end, and the
+//! iteration matrix is factorised only when the hub motion or h changes
+//! ([`super::integrator`]). An internal step allocates nothing.
+//!
+//! Two forms share the code: nodal (band matrices of all free DOFs) and modal (q = Φ η with
+//! the first N undamped modes at a reference speed; dense N × N, [`super::reduction`]). Root
+//! loads use the force summation (external loads minus the inertial resultant), evaluated
+//! through precomputed maps ([`super::outputs`]), which stays right with few modes.
+
+use super::integrator::{Core, Params};
+use super::options::{DynamicsError, DynamicsOptions, Form, InitialState};
+use super::outputs::OutputMap;
+use super::reduction::Reduction;
+use super::signals::{Inputs, Outputs};
+use crate::linalg::{Band, BandLu, Dense, DenseLu};
+use crate::model::invariants::Damping;
+use crate::model::loads::AeroModel;
+use crate::model::{steady_rotation, Blade, FfrModel, HubMotion};
+
+enum Backend {
+    Nodal(Core<Band, BandLu>),
+    Modal {
+        core: Core<Dense, DenseLu>,
+        reduced: Reduction,
+        /// Φᵀ B, the aero projection in modal coordinates.
+        b: Vec<f64>,
+    },
+}
+
+/// Runs `$body` with `$core` the integrator, `$inv` its invariants and `$b` its aero
+/// projection, whichever the form.
+macro_rules! with_form {
+    ($self:ident, $core:ident, $inv:ident, $b:ident => $body:expr) => {
+        match &mut $self.backend {
+            Backend::Nodal($core) => {
+                let $inv = &$self.model.inv;
+                let $b = $self.aero.matrix();
+                $body
+            }
+            Backend::Modal { core: $core, reduced, b } => {
+                let $inv = &reduced.inv;
+                let $b = &b[..];
+                $body
+            }
+        }
+    };
+}
+
+/// The blade's time integrator.
+pub struct Simulator {
+    pub model: FfrModel,
+    pub aero: AeroModel,
+    pub options: DynamicsOptions,
+    params: Params,
+    backend: Backend,
+    /// Time (s).
+    pub time: f64,
+    /// The inputs K, C and the load were last evaluated for (None: not evaluated).
+    assembled: Option<Inputs>,
+    factored: Option<(HubMotion, f64)>,
+    /// The inputs held over the last step (or since the initialisation).
+    inputs: Inputs,
+    /// Outputs as linear maps of the integrator's coordinates.
+    out_map: OutputMap,
+}
+
+impl Simulator {
+    pub fn new(blade: &Blade, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
+        if !(0.0..=1.0).contains(&options.rho_inf) {
+            return Err(DynamicsError::RhoInf(options.rho_inf));
+        }
+        if !(options.h_max.is_finite() && options.h_max > 0.0) {
+            return Err(DynamicsError::Step(options.h_max));
+        }
+        let model = FfrModel::new(blade, options.model);
+        let aero = AeroModel::new(&model, &blade.aero);
+        let n = model.n;
+        let ns = aero.station_count();
+        let nodal_map = OutputMap::new(&model, &aero);
+        let (backend, out_map) = match options.form {
+            Form::Nodal => {
+                if matches!(model.inv.damping, Damping::LowRank(_)) {
+                    return Err(DynamicsError::ModalDampingNodal);
+                }
+                (Backend::Nodal(Core::new(&model.inv, n)?), nodal_map)
+            }
+            Form::Modal { modes, reference_speed } => {
+                let reduced = Reduction::new(&model, &steady_rotation(&blade.rotor, reference_speed), modes)?;
+                let b = reduced.project_columns(aero.matrix(), n);
+                let core = Core::new(&reduced.inv, modes)?;
+                let out_map = nodal_map.projected(&reduced.phi, modes);
+                (Backend::Modal { core, reduced, b }, out_map)
+            }
+        };
+        Ok(Simulator {
+            params: Params::new(options.rho_inf),
+            backend,
+            out_map,
+            time: 0.0,
+            assembled: None,
+            factored: None,
+            inputs: Inputs::new(ns, HubMotion::default()),
+            model,
+            aero,
+            options,
+        })
+    }
+
+    /// Number of integrator coordinates (n nodal DOFs or N modes).
+    pub fn coordinates(&self) -> usize {
+        match &self.backend {
+            Backend::Nodal(c) => c.m,
+            Backend::Modal { core, .. } => core.m,
+        }
+    }
+
+    /// Refuses inputs that are not finite or not of this blade's station count.
+    fn check_inputs(&self, inputs: &Inputs) -> Result<(), DynamicsError> {
+        inputs.check().map_err(DynamicsError::Input)?;
+        if inputs.stations() != self.aero.station_count() || inputs.aero_moment.len() != self.aero.station_count() {
+            return Err(DynamicsError::Input(format!("expected {} aero stations", self.aero.station_count())));
+        }
+        Ok(())
+    }
+
+    /// Brings K, C and f up to date with the inputs, recomputing only what changed.
+    fn assemble(&mut self, inputs: &Inputs) {
+        let motion_changed = self.assembled.as_ref().is_none_or(|a| a.motion != inputs.motion);
+        let loads_changed = motion_changed || self.assembled.as_ref().is_none_or(|a| !a.same_loads(inputs));
+        if motion_changed {
+            with_form!(self, core, inv, _b => core.set_motion(inv, &inputs.motion));
+        }
+        if loads_changed {
+            let loads = inputs.aero_force.iter().zip(&inputs.aero_moment).flat_map(|(f, m)| f.iter().chain(m.iter()));
+            with_form!(self, core, _inv, b => core.set_loads(b, loads));
+        }
+        match &mut self.assembled {
+            Some(a) => a.copy_from(inputs),
+            None => self.assembled = Some(inputs.clone()),
+        }
+    }
+
+    /// Sets the initial state at time t0 for the given inputs.
+    pub fn initialize(&mut self, t0: f64, inputs: &Inputs) -> Result<(), DynamicsError> {
+        self.check_inputs(inputs)?;
+        self.time = t0;
+        self.assembled = None;
+        self.factored = None;
+        self.assemble(inputs);
+        let steady = self.options.initial == InitialState::Steady;
+        with_form!(self, core, _inv, _b => {
+            core.state.x.iter_mut().for_each(|x| *x = 0.0);
+            core.state.v.iter_mut().for_each(|x| *x = 0.0);
+            if steady {
+                core.steady()?;
+            }
+            core.consistent_acceleration();
+        });
+        self.inputs = inputs.clone();
+        Ok(())
+    }
+
+    /// Advances by `dt` with the inputs held over the step. On failure the state is left as
+    /// it was before the call.
+    pub fn step(&mut self, inputs: &Inputs, dt: f64) -> Result<(), DynamicsError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(DynamicsError::CommunicationStep(dt));
+        }
+        self.check_inputs(inputs)?;
+        self.assemble(inputs);
+        let nsub = ((dt / self.options.h_max) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+        let h = dt / nsub as f64;
+        let refactor = !matches!(&self.factored, Some((m, hh)) if *m == inputs.motion && *hh == h);
+        let p = self.params;
+        let limit = 1e6 * self.model.mesh.length.max(1.0);
+        let time = self.time;
+        let r = with_form!(self, core, inv, _b => {
+            core.save();
+            let mut run = || -> Result<(), DynamicsError> {
+                if refactor {
+                    core.factor(inv, &p, h)?;
+                }
+                for _ in 0..nsub {
+                    core.step(inv, &p, h);
+                }
+                let st = &core.state;
+                if !st.x.iter().chain(&st.v).all(|x| x.is_finite() && x.abs() < limit) {
+                    return Err(DynamicsError::Diverged { time, limit });
+                }
+                Ok(())
+            };
+            let r = run();
+            if r.is_err() {
+                core.restore();
+            }
+            r
+        });
+        match r {
+            Ok(()) => {
+                self.factored = Some((inputs.motion, h));
+                self.time += dt;
+                self.inputs.copy_from(inputs);
+                Ok(())
+            }
+            Err(e) => {
+                self.factored = None;
+                Err(e)
+            }
+        }
+    }
+
+    /// Nodal deflection q, velocity q̇ and acceleration q̈ (free DOFs), computed on request
+    /// (q = Φη in modal form; the time step and the outputs never need them).
+    pub fn nodal_state(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        match &self.backend {
+            Backend::Nodal(c) => (c.state.x.clone(), c.state.v.clone(), c.state.a.clone()),
+            Backend::Modal { core, reduced, .. } => {
+                let n = self.model.n;
+                (reduced.expand(&core.state.x, n), reduced.expand(&core.state.v, n), reduced.expand(&core.state.a, n))
+            }
+        }
+    }
+
+    /// Integrator state (x, v, a) in its own coordinates.
+    pub fn state(&self) -> (&[f64], &[f64], &[f64]) {
+        let s = match &self.backend {
+            Backend::Nodal(c) => &c.state,
+            Backend::Modal { core, .. } => &core.state,
+        };
+        (&s.x, &s.v, &s.a)
+    }
+
+    /// Restores an integrator state (x, v, a) and the time; inputs are those of the last
+    /// step (use [`Simulator::set_inputs`] to change them).
+    pub fn set_state(&mut self, time: f64, x: &[f64], v: &[f64], a: &[f64]) -> Result<(), DynamicsError> {
+        self.check_state(time, x, v, a)?;
+        let s = match &mut self.backend {
+            Backend::Nodal(c) => &mut c.state,
+            Backend::Modal { core, .. } => &mut core.state,
+        };
+        s.x.copy_from_slice(x);
+        s.v.copy_from_slice(v);
+        s.a.copy_from_slice(a);
+        self.time = time;
+        Ok(())
+    }
+
+    /// Refuses a state [`Self::set_state`] would refuse: vectors not of the coordinate count,
+    /// or not finite.
+    pub fn check_state(&self, time: f64, x: &[f64], v: &[f64], a: &[f64]) -> Result<(), DynamicsError> {
+        let m = self.coordinates();
+        if x.len() != m || v.len() != m || a.len() != m {
+            return Err(DynamicsError::Input(format!("state vectors of length {m} expected")));
+        }
+        if !x.iter().chain(v).chain(a).all(|z| z.is_finite()) || !time.is_finite() {
+            return Err(DynamicsError::Input("state is not finite".into()));
+        }
+        Ok(())
+    }
+
+    /// Sets position and velocity and the acceleration consistent with them under the held
+    /// inputs, a = M⁻¹ (f − K x − C v).
+    pub fn set_state_consistent(&mut self, time: f64, x: &[f64], v: &[f64]) -> Result<(), DynamicsError> {
+        let zero = vec![0.0; x.len()];
+        self.set_state(time, x, v, &zero)?;
+        let inputs = self.inputs.clone();
+        self.assemble(&inputs);
+        with_form!(self, core, _inv, _b => core.consistent_acceleration());
+        Ok(())
+    }
+
+    /// The inputs of the last step (or of the initialisation).
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// Replaces the held inputs (for outputs at the current time).
+    pub fn set_inputs(&mut self, inputs: &Inputs) -> Result<(), DynamicsError> {
+        self.check_inputs(inputs)?;
+        self.inputs.copy_from(inputs);
+        Ok(())
+    }
+
+    /// Outputs at the current time and inputs, into preallocated `out`.
+    pub fn outputs(&self, out: &mut Outputs) {
+        let (x, v, a) = self.state();
+        self.out_map.evaluate(&self.inputs.motion, &self.inputs, x, v, a, out);
+    }
+}
