@@ -17,10 +17,41 @@ fn opt(x: Option<String>) -> String {
     }
 }
 
-fn var_def(v: &toml::Value, station: bool) -> String {
+/// CamelCase of an id: H_MAX -> HMax.
+fn camel(id: &str) -> String {
+    id.split('_').map(|w| { let mut c = w.chars(); match c.next() { Some(f) => f.to_uppercase().collect::<String>() + &c.as_str().to_lowercase(), None => String::new() } }).collect()
+}
+
+/// What a variable addresses: inputs and outputs get consecutive packed indices in the order
+/// they are declared (`counter`), parameters the `Param` named after their id, calculated
+/// parameters the `slot` the definition names.
+fn slot(v: &toml::Value, counters: &mut (i64, i64)) -> String {
+    let size = v.get("size").and_then(|x| x.as_integer()).unwrap_or(0).max(1);
+    let id = s(v, "id").expect("id");
+    match s(v, "causality").expect("causality").as_str() {
+        "input" => {
+            counters.0 += size;
+            format!("SlotDef::Input({})", counters.0 - size)
+        }
+        "output" => {
+            counters.1 += size;
+            format!("SlotDef::Output({})", counters.1 - size)
+        }
+        "parameter" => format!("SlotDef::Param(Param::{})", camel(&id)),
+        "calculatedParameter" => match s(v, "slot").as_deref() {
+            Some("station_count") => "SlotDef::StationCount".into(),
+            Some("station_s") => "SlotDef::StationS".into(),
+            Some("station_offset") => "SlotDef::StationOffset".into(),
+            o => panic!("variables.toml: calculated parameter {id} needs slot = station_count | station_s | station_offset, got {o:?}"),
+        },
+        o => panic!("variables.toml: {id}: unknown causality {o}"),
+    }
+}
+
+fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64)) -> String {
     let int = |k: &str| v.get(k).and_then(|x| x.as_integer()).unwrap_or_else(|| panic!("variables.toml: `{k}` missing in {v:?}"));
     format!(
-        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, feedthrough: {} }},\n",
+        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, feedthrough: {}, slot: {} }},\n",
         s(v, "id").expect("id"),
         s(v, "name").expect("name"),
         int("size"),
@@ -33,6 +64,7 @@ fn var_def(v: &toml::Value, station: bool) -> String {
         s(v, "description").unwrap_or_default(),
         opt(s(v, "declared_type")),
         opt(s(v, "feedthrough")),
+        slot(v, counters),
     )
 }
 
@@ -50,15 +82,28 @@ fn main() {
     }
     let empty = vec![];
     let list = |k: &str| doc.get(k).and_then(|x| x.as_array()).unwrap_or(&empty).clone();
+    let mut fixed = (0, 0);
     out.push_str("pub const VARIABLES: &[VarDef] = &[\n");
     for v in &list("variable") {
-        out.push_str(&var_def(v, false));
+        out.push_str(&var_def(v, false, &mut fixed));
     }
+    let mut station = (0, 0);
     out.push_str("];\npub const STATION_VARIABLES: &[VarDef] = &[\n");
     for v in &list("station_variable") {
-        out.push_str(&var_def(v, true));
+        out.push_str(&var_def(v, true, &mut station));
     }
     out.push_str("];\n");
+    // the packed layouts these declarations imply (checked against sim::signals)
+    writeln!(out, "pub const DECLARED_HUB_INPUTS: usize = {};", fixed.0).unwrap();
+    writeln!(out, "pub const DECLARED_FIXED_OUTPUTS: usize = {};", fixed.1).unwrap();
+    writeln!(out, "pub const DECLARED_STATION_INPUTS: usize = {};", station.0).unwrap();
+    writeln!(out, "pub const DECLARED_STATION_OUTPUTS: usize = {};", station.1).unwrap();
+    // the parameters, one variant each
+    out.push_str("/// The FMU's parameters, one per `parameter` of variables.toml.\n#[derive(Clone, Copy, Debug, PartialEq, Eq)]\npub enum Param {\n");
+    for v in list("variable").iter().filter(|v| s(v, "causality").as_deref() == Some("parameter")) {
+        writeln!(out, "    {},", camel(&s(v, "id").unwrap())).unwrap();
+    }
+    out.push_str("}\n");
     for v in &list("variable") {
         writeln!(out, "pub const VR_{}: u32 = {};", s(v, "id").unwrap(), v["vr"].as_integer().unwrap()).unwrap();
     }

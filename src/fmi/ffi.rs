@@ -3,7 +3,8 @@
 //! the `Result` of the safe code in `instance.rs` into an fmi2Status with one log line.
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals, clippy::missing_safety_doc)]
 
-use super::instance::{Failure, Instance, State, Status, ANY, GET_VALUES, SET_INPUTS};
+use super::instance::Instance;
+use super::status::{self as st, Escalation, Failure, State, Status};
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -83,8 +84,9 @@ unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
 }
 
 /// Runs `f` on the instance behind `c`: null check, panic barrier, allowed-state guard,
-/// status and log line. Errors move the instance to Terminated (as the Reference FMUs do),
-/// except an illegal call sequence, which leaves it where it was.
+/// status and log line. What a failure does to the instance is its [`Escalation`]: errors
+/// move it to Terminated (as the Reference FMUs do); an illegal call sequence and a
+/// discarded step leave it where it was.
 unsafe fn call(c: fmi2Component, function: &str, mask: u32, f: impl FnOnce(&mut Instance) -> Result<(), Failure>) -> fmi2Status {
     let Some(inst) = instance(c) else { return fmi2Error };
     let r = catch_unwind(AssertUnwindSafe(|| {
@@ -95,7 +97,7 @@ unsafe fn call(c: fmi2Component, function: &str, mask: u32, f: impl FnOnce(&mut 
         Ok(Ok(())) => fmi2OK,
         Ok(Err(fail)) => {
             inst.log(fail.status, &fail.message);
-            if fail.status >= Status::Error && !fail.message.contains("Illegal call sequence") {
+            if fail.escalation == Escalation::Terminate {
                 inst.state = State::Terminated;
             }
             status_code(fail.status)
@@ -215,7 +217,7 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status {
-    call(c, "fmi2SetDebugLogging", ANY, |inst| {
+    call(c, "fmi2SetDebugLogging", st::ANY, |inst| {
         let cats = slice(categories, nCategories, "categories")?;
         let mut names = Vec::with_capacity(cats.len());
         for p in cats {
@@ -227,34 +229,34 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, loggingOn: fmi2Bo
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetupExperiment(c: fmi2Component, _toleranceDefined: fmi2Boolean, _tolerance: fmi2Real, startTime: fmi2Real, _stopTimeDefined: fmi2Boolean, _stopTime: fmi2Real) -> fmi2Status {
-    call(c, "fmi2SetupExperiment", State::Instantiated as u32, |inst| inst.setup_experiment(startTime))
+    call(c, "fmi2SetupExperiment", st::INSTANTIATED, |inst| inst.setup_experiment(startTime))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2EnterInitializationMode", State::Instantiated as u32, |inst| inst.enter_initialization())
+    call(c, "fmi2EnterInitializationMode", st::INSTANTIATED, |inst| inst.enter_initialization())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2ExitInitializationMode", State::InitializationMode as u32, |inst| inst.exit_initialization())
+    call(c, "fmi2ExitInitializationMode", st::INITIALIZATION, |inst| inst.exit_initialization())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2Terminate", State::StepComplete as u32 | State::StepFailed as u32, |inst| inst.terminate())
+    call(c, "fmi2Terminate", st::TERMINATE, |inst| inst.terminate())
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2Reset", ANY, |inst| inst.reset())
+    call(c, "fmi2Reset", st::ANY, |inst| inst.reset())
 }
 
 macro_rules! getter {
     ($fname:ident, $ty:ty, $conv:expr) => {
         #[no_mangle]
         pub unsafe extern "C" fn $fname(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut $ty) -> fmi2Status {
-            call(c, stringify!($fname), GET_VALUES, |inst| {
+            call(c, stringify!($fname), st::GET_VALUES, |inst| {
                 let vrs = slice(vr, nvr, "vr")?;
                 let out = slice_mut(value, nvr, "value")?;
                 $conv(inst, vrs, out)
@@ -276,7 +278,7 @@ getter!(fmi2GetBoolean, fmi2Boolean, |inst: &mut Instance, vrs: &[u32], out: &mu
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
-    call(c, "fmi2GetString", GET_VALUES, |_| {
+    call(c, "fmi2GetString", st::GET_VALUES, |_| {
         let vrs = slice(vr, nvr, "vr")?;
         slice_mut(value, nvr, "value")?;
         match vrs.first() {
@@ -288,17 +290,17 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    call(c, "fmi2SetReal", SET_INPUTS, |inst| inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+    call(c, "fmi2SetReal", st::SET_INPUTS, |inst| inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
-    call(c, "fmi2SetInteger", SET_INPUTS, |inst| inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+    call(c, "fmi2SetInteger", st::SET_INPUTS, |inst| inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    call(c, "fmi2SetBoolean", SET_INPUTS, |inst| {
+    call(c, "fmi2SetBoolean", st::SET_INPUTS, |inst| {
         let v: Vec<bool> = slice(value, nvr, "value")?.iter().map(|x| *x != 0).collect();
         inst.set_boolean(slice(vr, nvr, "vr")?, &v)
     })
@@ -306,7 +308,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
-    call(c, "fmi2SetString", SET_INPUTS, |_| {
+    call(c, "fmi2SetString", st::SET_INPUTS, |_| {
         let vrs = slice(vr, nvr, "vr")?;
         slice(value, nvr, "value")?;
         match vrs.first() {
@@ -318,7 +320,7 @@ pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueRef
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, "fmi2GetFMUstate", ANY, |inst| {
+    call(c, "fmi2GetFMUstate", st::ANY, |inst| {
         if state.is_null() {
             return Err(Failure::error("fmi2GetFMUstate: `FMUstate` must not be NULL"));
         }
@@ -346,15 +348,15 @@ unsafe fn state_bytes<'a>(state: fmi2FMUstate) -> Result<&'a [u8], Failure> {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    call(c, "fmi2SetFMUstate", ANY, |inst| {
+    call(c, "fmi2SetFMUstate", st::ANY, |inst| {
         let bytes = state_bytes(state)?.to_vec();
-        inst.restore(&bytes).map_err(|e| Failure::error(format!("fmi2SetFMUstate: {}", e.message)))
+        inst.restore(&bytes).map_err(|e| e.context("fmi2SetFMUstate"))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, "fmi2FreeFMUstate", ANY, |_| {
+    call(c, "fmi2FreeFMUstate", st::ANY, |_| {
         if state.is_null() || (*state).is_null() {
             return Ok(());
         }
@@ -369,7 +371,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUs
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    call(c, "fmi2SerializedFMUstateSize", ANY, |_| {
+    call(c, "fmi2SerializedFMUstateSize", st::ANY, |_| {
         if size.is_null() {
             return Err(Failure::error("fmi2SerializedFMUstateSize: `size` must not be NULL"));
         }
@@ -380,7 +382,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
-    call(c, "fmi2SerializeFMUstate", ANY, |_| {
+    call(c, "fmi2SerializeFMUstate", st::ANY, |_| {
         let bytes = state_bytes(state)?;
         if size < bytes.len() {
             return Err(Failure::error(format!("fmi2SerializeFMUstate: buffer of {size} bytes, {} needed", bytes.len())));
@@ -393,12 +395,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUs
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, "fmi2DeSerializeFMUstate", ANY, |inst| {
+    call(c, "fmi2DeSerializeFMUstate", st::ANY, |inst| {
         if state.is_null() {
             return Err(Failure::error("fmi2DeSerializeFMUstate: `FMUstate` must not be NULL"));
         }
         let bytes = slice(serializedState as *const u8, size, "serializedState")?.to_vec();
-        super::state::decode(&bytes, inst).map_err(|e| Failure::error(format!("fmi2DeSerializeFMUstate: {}", e.message)))?;
+        inst.decode(&bytes).map_err(|e| e.context("fmi2DeSerializeFMUstate"))?;
         *state = Box::into_raw(Box::new(StateBox { magic: STATE_MAGIC, bytes })) as fmi2FMUstate;
         Ok(())
     })
@@ -406,62 +408,38 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedSta
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize, _z: *const fmi2ValueReference, _nz: usize, _dv: *const fmi2Real, _dz: *mut fmi2Real) -> fmi2Status {
-    call(c, "fmi2GetDirectionalDerivative", GET_VALUES, |_| Err(Failure::error("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false)")))
+    call(c, "fmi2GetDirectionalDerivative", st::GET_VALUES, |_| Err(Failure::error("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false)")))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *const fmi2Real) -> fmi2Status {
-    call(c, "fmi2SetRealInputDerivatives", SET_INPUTS, |_| Err(Failure::error("fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false)")))
+    call(c, "fmi2SetRealInputDerivatives", st::SET_INPUTS, |_| Err(Failure::error("fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false)")))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *mut fmi2Real) -> fmi2Status {
-    call(c, "fmi2GetRealOutputDerivatives", STATUS_MASK, |_| Err(Failure::error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)")))
+    call(c, "fmi2GetRealOutputDerivatives", st::STATUS, |_| Err(Failure::error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)")))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, _noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status {
-    let Some(inst) = instance(c) else { return fmi2Error };
-    let r = catch_unwind(AssertUnwindSafe(|| {
-        inst.allowed(State::StepComplete as u32, "fmi2DoStep")?;
-        inst.do_step(currentCommunicationPoint, communicationStepSize)
-    }));
-    match r {
-        Ok(Ok(())) => fmi2OK,
-        Ok(Err(f)) if f.status == Status::Discard => {
-            inst.log(Status::Discard, &f.message);
-            fmi2Discard
-        }
-        Ok(Err(f)) => {
-            inst.log(f.status, &f.message);
-            if !f.message.contains("Illegal call sequence") {
-                inst.state = State::Terminated;
-            }
-            status_code(f.status)
-        }
-        Err(_) => {
-            inst.log(Status::Fatal, "fmi2DoStep: internal error (panic caught)");
-            inst.state = State::Terminated;
-            fmi2Fatal
-        }
-    }
+    call(c, "fmi2DoStep", st::DO_STEP, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     // allowed only in stepInProgress, a state this FMU never enters (steps are synchronous)
-    call(c, "fmi2CancelStep", 0, |_| Err(Failure::error("fmi2CancelStep: steps run synchronously, there is nothing to cancel")))
+    call(c, "fmi2CancelStep", st::CANCEL_STEP, |_| Err(Failure::error("fmi2CancelStep: steps run synchronously, there is nothing to cancel")))
 }
 
 const DO_STEP_STATUS: fmi2StatusKind = 0;
 const PENDING_STATUS: fmi2StatusKind = 1;
 const LAST_SUCCESSFUL_TIME: fmi2StatusKind = 2;
 const TERMINATED: fmi2StatusKind = 3;
-const STATUS_MASK: u32 = State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    call(c, "fmi2GetStatus", STATUS_MASK, |inst| {
+    call(c, "fmi2GetStatus", st::STATUS, |inst| {
         if value.is_null() {
             return Err(Failure::error("fmi2GetStatus: `value` must not be NULL"));
         }
@@ -470,14 +448,14 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
                 *value = if inst.state == State::StepFailed { fmi2Discard } else { fmi2OK };
                 Ok(())
             }
-            _ => Err(Failure { status: Status::Discard, message: format!("fmi2GetStatus: status kind {s} is not available (no asynchronous steps)") }),
+            _ => Err(Failure::discard(format!("fmi2GetStatus: status kind {s} is not available (no asynchronous steps)"))),
         }
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    call(c, "fmi2GetRealStatus", STATUS_MASK, |inst| {
+    call(c, "fmi2GetRealStatus", st::STATUS, |inst| {
         if value.is_null() {
             return Err(Failure::error("fmi2GetRealStatus: `value` must not be NULL"));
         }
@@ -485,24 +463,24 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
             *value = inst.time;
             Ok(())
         } else {
-            Err(Failure { status: Status::Discard, message: format!("fmi2GetRealStatus: status kind {s} is not available") })
+            Err(Failure::discard(format!("fmi2GetRealStatus: status kind {s} is not available")))
         }
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
-    call(c, "fmi2GetIntegerStatus", STATUS_MASK, |_| {
+    call(c, "fmi2GetIntegerStatus", st::STATUS, |_| {
         if value.is_null() {
             return Err(Failure::error("fmi2GetIntegerStatus: `value` must not be NULL"));
         }
-        Err(Failure { status: Status::Discard, message: format!("fmi2GetIntegerStatus: status kind {s} is not available") })
+        Err(Failure::discard(format!("fmi2GetIntegerStatus: status kind {s} is not available")))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
-    call(c, "fmi2GetBooleanStatus", STATUS_MASK, |_| {
+    call(c, "fmi2GetBooleanStatus", st::STATUS, |_| {
         if value.is_null() {
             return Err(Failure::error("fmi2GetBooleanStatus: `value` must not be NULL"));
         }
@@ -510,22 +488,22 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKin
             *value = 0;
             Ok(())
         } else {
-            Err(Failure { status: Status::Discard, message: format!("fmi2GetBooleanStatus: status kind {s} is not available") })
+            Err(Failure::discard(format!("fmi2GetBooleanStatus: status kind {s} is not available")))
         }
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
-    call(c, "fmi2GetStringStatus", STATUS_MASK, |_| {
+    call(c, "fmi2GetStringStatus", st::STATUS, |_| {
         if value.is_null() {
             return Err(Failure::error("fmi2GetStringStatus: `value` must not be NULL"));
         }
         if s == PENDING_STATUS {
             *value = c"".as_ptr();
-            Err(Failure { status: Status::Discard, message: "fmi2GetStringStatus: no step is pending".into() })
+            Err(Failure::discard("fmi2GetStringStatus: no step is pending"))
         } else {
-            Err(Failure { status: Status::Discard, message: format!("fmi2GetStringStatus: status kind {s} is not available") })
+            Err(Failure::discard(format!("fmi2GetStringStatus: status kind {s} is not available")))
         }
     })
 }

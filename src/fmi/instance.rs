@@ -1,73 +1,24 @@
 //! One FMU instance: the FMI 2.0 co-simulation state machine around the time integrator.
 //! Safe Rust; the C boundary is in `ffi.rs`. Every operation returns `Result<_, Failure>`;
 //! `ffi.rs` turns a failure into an fmi2Status and one log line.
+//!
+//! The instance keeps its input and output variables in the simulator's own typed signals
+//! ([`Inputs`], [`Outputs`]), addressed by the packed index a value reference resolves to
+//! (`variables.rs`): nothing is copied between representations.
 
 use super::config::{self, FmuBlade};
-use super::variables::{resolve, Resolved, Slot, FIXED_OUTPUTS, HUB_INPUTS};
+use super::params::{Params, Value};
+use super::state::{self, Snapshot};
+use super::status::{Failure, State, Status};
+use super::variables::{resolve, Access, Resolved, Slot};
 use super::xml::LOG_CATEGORIES;
-use crate::sim::{DynamicsError, DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
-use crate::model::{Damping, ModelOptions, Projection};
-use nalgebra::Vector3;
-
-/// fmi2Status values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    Ok = 0,
-    Warning = 1,
-    Discard = 2,
-    Error = 3,
-    Fatal = 4,
-}
-
-/// States of the FMI 2.0 co-simulation state machine (bit flags for allowed-state masks).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    Instantiated = 1 << 1,
-    InitializationMode = 1 << 2,
-    StepComplete = 1 << 5,
-    StepFailed = 1 << 7,
-    Terminated = 1 << 9,
-}
-
-pub const ANY: u32 = State::Instantiated as u32 | State::InitializationMode as u32 | State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
-pub const SET_INPUTS: u32 = State::Instantiated as u32 | State::InitializationMode as u32 | State::StepComplete as u32;
-pub const GET_VALUES: u32 = State::InitializationMode as u32 | State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
-
-/// A failed call: its status and the message to log.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Failure {
-    pub status: Status,
-    pub message: String,
-}
-
-impl Failure {
-    pub fn error(m: impl Into<String>) -> Failure {
-        Failure { status: Status::Error, message: m.into() }
-    }
-}
+use crate::model::Damping;
+use crate::sim::{DynamicsError, Inputs, Outputs, Simulator};
 
 type R<T> = Result<T, Failure>;
 
 /// Log sink: (status, category, message).
 pub type LogFn = Box<dyn Fn(Status, &str, &str) + Send>;
-
-/// Solver and model parameters (FMI parameters, fixed after initialisation).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
-    pub projection: Projection,
-    pub h_max: f64,
-    pub rho_inf: f64,
-    pub modal: bool,
-    pub modes: usize,
-    pub damping_scale: f64,
-    pub initial: InitialState,
-}
-
-impl Default for Params {
-    fn default() -> Self {
-        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady }
-    }
-}
 
 pub struct Instance {
     pub name: String,
@@ -79,14 +30,14 @@ pub struct Instance {
     pub params: Params,
     pub start_time: f64,
     pub time: f64,
-    pub inputs: Vec<f64>,
-    outputs: Vec<f64>,
+    /// The input variables.
+    pub inputs: Inputs,
+    /// The output variables, valid when `outputs_valid`.
+    outputs: Outputs,
     outputs_valid: bool,
     pub sim: Option<Simulator>,
     sim_params: Option<Params>,
     sim_initialised: bool,
-    io_in: Inputs,
-    io_out: Outputs,
 }
 
 impl Instance {
@@ -109,14 +60,12 @@ impl Instance {
             params: Params::default(),
             start_time: 0.0,
             time: 0.0,
-            inputs: vec![0.0; HUB_INPUTS + 6 * ns],
-            outputs: vec![0.0; FIXED_OUTPUTS + 9 * ns],
+            inputs: Inputs::new(ns, Default::default()),
+            outputs: Outputs::new(ns),
             outputs_valid: false,
             sim: None,
             sim_params: None,
             sim_initialised: false,
-            io_in: Inputs::new(ns, Default::default()),
-            io_out: Outputs::new(ns),
             fmu,
         };
         inst.debug(&format!("instantiated {} ({} aero stations, GUID {})", inst.fmu.blade.name, ns, inst.fmu.guid));
@@ -150,7 +99,7 @@ impl Instance {
     /// The allowed-state guard every entry point starts with.
     pub fn allowed(&self, mask: u32, function: &str) -> R<()> {
         if self.state as u32 & mask == 0 {
-            Err(Failure::error(format!("{function}: Illegal call sequence (the instance is {:?}).", self.state)))
+            Err(Failure::illegal_call(function, self.state))
         } else {
             Ok(())
         }
@@ -185,17 +134,6 @@ impl Instance {
         Ok(())
     }
 
-    fn options(params: &Params, nominal_speed: f64) -> DynamicsOptions {
-        let p = params;
-        DynamicsOptions {
-            rho_inf: p.rho_inf,
-            h_max: p.h_max,
-            form: if p.modal { Form::Modal { modes: p.modes, reference_speed: nominal_speed } } else { Form::Nodal },
-            initial: p.initial,
-            model: ModelOptions { projection: p.projection, geometric_stiffness: true },
-        }
-    }
-
     /// A simulator of this FMU's blade for `params` (the instance is not touched).
     fn build_sim(&self, params: &Params) -> R<Simulator> {
         let mut blade = self.fmu.blade.clone();
@@ -204,25 +142,7 @@ impl Instance {
             Damping::StiffnessProportional { beta } => Damping::StiffnessProportional { beta: beta * params.damping_scale },
             Damping::Modal { ratio } => Damping::Modal { ratio: ratio * params.damping_scale },
         };
-        Simulator::new(&blade, Self::options(params, blade.rotor.nominal_speed)).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
-    }
-
-    fn fill_inputs(&mut self) {
-        Self::inputs_from(&self.inputs, &mut self.io_in);
-    }
-
-    /// The simulator's inputs from the input variables `v` (hub motion, then 6 per station).
-    fn inputs_from(v: &[f64], io: &mut Inputs) {
-        let m = &mut io.motion;
-        m.omega = Vector3::new(v[0], v[1], v[2]);
-        m.omega_dot = Vector3::new(v[3], v[4], v[5]);
-        m.acc = Vector3::new(v[6], v[7], v[8]);
-        m.gravity = Vector3::new(v[9], v[10], v[11]);
-        for j in 0..io.aero_force.len() {
-            let b = HUB_INPUTS + 6 * j;
-            io.aero_force[j] = Vector3::new(v[b], v[b + 1], v[b + 2]);
-            io.aero_moment[j] = Vector3::new(v[b + 3], v[b + 4], v[b + 5]);
-        }
+        Simulator::new(&blade, params.options(blade.rotor.nominal_speed)).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
     }
 
     /// Builds the simulator if the parameters changed, and (re)initialises it with the
@@ -235,10 +155,9 @@ impl Instance {
             self.sim_initialised = false;
         }
         if !self.sim_initialised {
-            self.fill_inputs();
             let t0 = self.start_time;
             let sim = self.sim.as_mut().ok_or_else(|| Failure::error("no simulator"))?;
-            sim.initialize(t0, &self.io_in).map_err(|e| Failure::error(format!("cannot compute the initial state: {e}")))?;
+            sim.initialize(t0, &self.inputs).map_err(|e| Failure::error(format!("cannot compute the initial state: {e}")))?;
             self.time = t0;
             self.sim_initialised = true;
             self.outputs_valid = false;
@@ -261,7 +180,7 @@ impl Instance {
     pub fn reset(&mut self) -> R<()> {
         let ns = self.stations();
         self.params = Params::default();
-        self.inputs = vec![0.0; HUB_INPUTS + 6 * ns];
+        self.inputs = Inputs::new(ns, Default::default());
         self.sim = None;
         self.sim_params = None;
         self.sim_initialised = false;
@@ -283,43 +202,57 @@ impl Instance {
         if self.state == State::InitializationMode {
             self.ensure_sim()?;
         }
-        let Some(sim) = self.sim.as_mut() else { return Ok(()) };
-        sim.outputs(&mut self.io_out);
-        let o = &self.io_out;
-        for (k, v) in [o.root_force, o.root_moment, o.tip_disp, o.tip_rot].iter().enumerate() {
-            self.outputs[3 * k..3 * k + 3].copy_from_slice(v.as_slice());
-        }
-        for j in 0..o.aero_disp.len() {
-            let b = FIXED_OUTPUTS + 9 * j;
-            self.outputs[b..b + 3].copy_from_slice(o.aero_disp[j].as_slice());
-            self.outputs[b + 3..b + 6].copy_from_slice(o.aero_vel[j].as_slice());
-            self.outputs[b + 6..b + 9].copy_from_slice(o.aero_rot[j].as_slice());
-        }
+        let Some(sim) = self.sim.as_ref() else { return Ok(()) };
+        sim.outputs(&mut self.outputs);
         self.outputs_valid = true;
         Ok(())
+    }
+
+    /// The error for a value reference of another type than the accessor's.
+    fn wrong_type(function: &str, r: &Resolved, vr: u32) -> Failure {
+        let what = match function {
+            "fmi2GetReal" | "fmi2SetReal" => "a Real variable",
+            "fmi2GetInteger" | "fmi2SetInteger" => "an Integer or Enumeration",
+            _ => "a Boolean",
+        };
+        Failure::error(format!("{function}: `{}` (value reference {vr}) is not {what}", r.name()))
+    }
+
+    /// The value of a parameter or calculated parameter for the accessor `access`.
+    fn parameter(&self, function: &str, r: &Resolved, vr: u32, access: Access) -> R<Value> {
+        if r.def.ty.access() != access {
+            return Err(Self::wrong_type(function, r, vr));
+        }
+        Ok(match r.slot {
+            Slot::Param(p) => self.params.get(p),
+            Slot::StationCount => Value::Integer(self.stations() as i32),
+            Slot::StationS(i) => Value::Real(self.fmu.blade.aero.stations[i].s),
+            Slot::StationOffset(i, k) => Value::Real(self.fmu.blade.aero.stations[i].offset[k]),
+            Slot::Input(_) | Slot::Output(_) => return Err(Self::wrong_type(function, r, vr)),
+        })
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> R<()> {
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let r = self.lookup(*vr)?;
             *out = match r.slot {
-                Slot::Input(i) => self.inputs[i],
-                Slot::Output(i) => {
+                Slot::Input(i) if r.def.ty.access() == Access::Real => self.inputs.get(i).ok_or_else(|| Failure::error(format!("no input {i}")))?,
+                Slot::Output(i) if r.def.ty.access() == Access::Real => {
                     self.update_outputs()?;
-                    self.outputs[i]
+                    self.outputs.get(i).ok_or_else(|| Failure::error(format!("no output {i}")))?
                 }
-                Slot::HMax => self.params.h_max,
-                Slot::RhoInf => self.params.rho_inf,
-                Slot::DampingScale => self.params.damping_scale,
-                Slot::StationS(i) => self.fmu.blade.aero.stations[i].s,
-                Slot::StationOffset(i, k) => self.fmu.blade.aero.stations[i].offset[k],
-                _ => return Err(Failure::error(format!("fmi2GetReal: `{}` (value reference {vr}) is not a Real variable", r.name()))),
+                _ => match self.parameter("fmi2GetReal", &r, *vr, Access::Real)? {
+                    Value::Real(x) => x,
+                    _ => return Err(Self::wrong_type("fmi2GetReal", &r, *vr)),
+                },
             };
         }
         Ok(())
     }
 
-    fn check_parameter(&self, r: &Resolved, vr: u32) -> R<()> {
+    /// Refuses to set what cannot be set now: outputs, calculated parameters, and fixed
+    /// parameters after initialisation.
+    fn check_settable(&self, r: &Resolved, vr: u32) -> R<()> {
         if r.def.causality == "calculatedParameter" || r.def.causality == "output" {
             return Err(Failure::error(format!("`{}` (value reference {vr}) is {} and cannot be set", r.name(), r.def.causality)));
         }
@@ -329,42 +262,32 @@ impl Instance {
         Ok(())
     }
 
+    /// Sets a parameter through the one range check of `Params::set`.
+    fn set_parameter(&mut self, function: &str, r: &Resolved, vr: u32, access: Access, v: Value) -> R<()> {
+        match r.slot {
+            Slot::Param(p) if r.def.ty.access() == access => self.params.set(p, &r.name(), v).map_err(|e| Failure::error(format!("{function}: {e}"))),
+            _ => Err(Self::wrong_type(function, r, vr)),
+        }
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> R<()> {
         for (vr, v) in vrs.iter().zip(values) {
             let r = self.lookup(*vr)?;
             if !v.is_finite() {
                 return Err(Failure::error(format!("fmi2SetReal: `{}` = {v} refused: inputs and parameters must be finite", r.name())));
             }
-            self.check_parameter(&r, *vr)?;
+            self.check_settable(&r, *vr)?;
             match r.slot {
-                Slot::Input(i) => {
-                    if self.inputs[i] != *v {
-                        self.inputs[i] = *v;
+                Slot::Input(i) if r.def.ty.access() == Access::Real => {
+                    if self.inputs.get(i) != Some(*v) {
+                        self.inputs.set(i, *v);
                         self.outputs_valid = false;
                         if self.state != State::StepComplete {
                             self.sim_initialised = false;
                         }
                     }
                 }
-                Slot::HMax => {
-                    if !(*v > 0.0) {
-                        return Err(Failure::error(format!("fmi2SetReal: solver.h_max = {v} must be positive")));
-                    }
-                    self.params.h_max = *v;
-                }
-                Slot::RhoInf => {
-                    if !(0.0..=1.0).contains(v) {
-                        return Err(Failure::error(format!("fmi2SetReal: solver.rho_inf = {v} must be in [0, 1]")));
-                    }
-                    self.params.rho_inf = *v;
-                }
-                Slot::DampingScale => {
-                    if *v < 0.0 {
-                        return Err(Failure::error(format!("fmi2SetReal: structure.damping_scale = {v} must be non-negative")));
-                    }
-                    self.params.damping_scale = *v;
-                }
-                _ => return Err(Failure::error(format!("fmi2SetReal: `{}` (value reference {vr}) is not a Real variable", r.name()))),
+                _ => self.set_parameter("fmi2SetReal", &r, *vr, Access::Real, Value::Real(*v))?,
             }
         }
         Ok(())
@@ -373,12 +296,9 @@ impl Instance {
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> R<()> {
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let r = self.lookup(*vr)?;
-            *out = match r.slot {
-                Slot::Projection => if self.params.projection == Projection::Complemented { 1 } else { 2 },
-                Slot::InitialState => if self.params.initial == InitialState::Rest { 1 } else { 2 },
-                Slot::Modes => self.params.modes as i32,
-                Slot::StationCount => self.stations() as i32,
-                _ => return Err(Failure::error(format!("fmi2GetInteger: `{}` (value reference {vr}) is not an Integer or Enumeration", r.name()))),
+            *out = match self.parameter("fmi2GetInteger", &r, *vr, Access::Integer)? {
+                Value::Integer(x) => x,
+                _ => return Err(Self::wrong_type("fmi2GetInteger", &r, *vr)),
             };
         }
         Ok(())
@@ -387,31 +307,8 @@ impl Instance {
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> R<()> {
         for (vr, v) in vrs.iter().zip(values) {
             let r = self.lookup(*vr)?;
-            self.check_parameter(&r, *vr)?;
-            match r.slot {
-                Slot::Projection => {
-                    self.params.projection = match v {
-                        1 => Projection::Complemented,
-                        2 => Projection::Translational,
-                        _ => return Err(Failure::error(format!("fmi2SetInteger: inertial_loads = {v}: 1 (complemented) or 2 (translational)"))),
-                    }
-                }
-                Slot::InitialState => {
-                    self.params.initial = match v {
-                        1 => InitialState::Rest,
-                        2 => InitialState::Steady,
-                        _ => return Err(Failure::error(format!("fmi2SetInteger: initial_state = {v}: 1 (rest) or 2 (steady)"))),
-                    }
-                }
-                Slot::Modes => {
-                    // the upper bound (the model's DOF count) is checked when the model is built
-                    if *v < 1 {
-                        return Err(Failure::error(format!("fmi2SetInteger: solver.modes = {v} must be at least 1")));
-                    }
-                    self.params.modes = *v as usize;
-                }
-                _ => return Err(Failure::error(format!("fmi2SetInteger: `{}` (value reference {vr}) is not an Integer or Enumeration", r.name()))),
-            }
+            self.check_settable(&r, *vr)?;
+            self.set_parameter("fmi2SetInteger", &r, *vr, Access::Integer, Value::Integer(*v))?;
         }
         Ok(())
     }
@@ -419,9 +316,9 @@ impl Instance {
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> R<()> {
         for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let r = self.lookup(*vr)?;
-            *out = match r.slot {
-                Slot::Modal => self.params.modal,
-                _ => return Err(Failure::error(format!("fmi2GetBoolean: `{}` (value reference {vr}) is not a Boolean", r.name()))),
+            *out = match self.parameter("fmi2GetBoolean", &r, *vr, Access::Boolean)? {
+                Value::Boolean(x) => x,
+                _ => return Err(Self::wrong_type("fmi2GetBoolean", &r, *vr)),
             };
         }
         Ok(())
@@ -430,11 +327,8 @@ impl Instance {
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> R<()> {
         for (vr, v) in vrs.iter().zip(values) {
             let r = self.lookup(*vr)?;
-            self.check_parameter(&r, *vr)?;
-            match r.slot {
-                Slot::Modal => self.params.modal = *v,
-                _ => return Err(Failure::error(format!("fmi2SetBoolean: `{}` (value reference {vr}) is not a Boolean", r.name()))),
-            }
+            self.check_settable(&r, *vr)?;
+            self.set_parameter("fmi2SetBoolean", &r, *vr, Access::Boolean, Value::Boolean(*v))?;
         }
         Ok(())
     }
@@ -448,9 +342,8 @@ impl Instance {
         if !t.is_finite() || (t - self.time).abs() > tol {
             return Err(Failure::error(format!("fmi2DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {} s", self.time)));
         }
-        self.fill_inputs();
         let sim = self.sim.as_mut().ok_or_else(|| Failure::error("fmi2DoStep: not initialised"))?;
-        match sim.step(&self.io_in, h) {
+        match sim.step(&self.inputs, h) {
             Ok(()) => {
                 self.time = t + h;
                 self.outputs_valid = false;
@@ -458,25 +351,49 @@ impl Instance {
             }
             Err(e @ (DynamicsError::Diverged { .. } | DynamicsError::Singular(_))) => {
                 self.state = State::StepFailed;
-                Err(Failure { status: Status::Discard, message: format!("fmi2DoStep: step from t = {t} s discarded, {e}; the state stays at the last successful time {} s", self.time) })
+                Err(Failure::discard(format!("fmi2DoStep: step from t = {t} s discarded, {e}; the state stays at the last successful time {} s", self.time)))
             }
             Err(e) => Err(Failure::error(format!("fmi2DoStep: {e}"))),
         }
     }
 
+    /// What the state bytes hold of this instance.
+    fn snapshot_of(&self) -> Snapshot {
+        let sim = self.sim.as_ref().filter(|_| self.sim_initialised).map(|s| {
+            let (x, v, a) = s.state();
+            (x.to_vec(), v.to_vec(), a.to_vec())
+        });
+        Snapshot {
+            stations: self.stations(),
+            params: self.params,
+            state: self.state,
+            start_time: self.start_time,
+            time: self.time,
+            inputs: (0..self.inputs.len()).map(|i| self.inputs.get(i).unwrap_or(0.0)).collect(),
+            sim,
+        }
+    }
+
     /// The serialised state (see `state.rs`).
     pub fn snapshot(&self) -> Vec<u8> {
-        super::state::encode(self)
+        state::encode(&self.snapshot_of(), &self.fmu.guid)
+    }
+
+    /// Decodes state bytes meant for this instance, without applying them.
+    pub fn decode(&self, bytes: &[u8]) -> R<Snapshot> {
+        state::decode(bytes, &self.fmu.guid, self.stations(), self.inputs.len()).map_err(Failure::error)
     }
 
     /// Restores a serialised state.
     pub fn restore(&mut self, bytes: &[u8]) -> R<()> {
-        let s = super::state::decode(bytes, self)?;
+        let s = self.decode(bytes)?;
         // Everything that can fail is done or checked before the instance changes, so bytes
         // that cannot be applied (a model that cannot be built with the stored parameters,
         // vectors that do not fit it, inputs it refuses) leave it exactly as it was.
-        let mut io = self.io_in.clone();
-        Self::inputs_from(&s.inputs, &mut io);
+        let mut inputs = self.inputs.clone();
+        for (i, x) in s.inputs.iter().enumerate() {
+            inputs.set(i, *x);
+        }
         // Some(None): keep the current simulator (same parameters); Some(Some(new)): replace it
         let replacement: Option<Option<Simulator>> = match &s.sim {
             None => None,
@@ -484,13 +401,13 @@ impl Instance {
                 let built = if self.sim.is_some() && self.sim_params == Some(s.params) { None } else { Some(self.build_sim(&s.params)?) };
                 let sim = built.as_ref().or(self.sim.as_ref()).ok_or_else(|| Failure::error("no simulator"))?;
                 sim.check_state(s.time, x, v, a).map_err(|e| Failure::error(format!("the state does not fit this instance's model of {} coordinates: {e}", sim.coordinates())))?;
-                io.check().map_err(|e| Failure::error(e.to_string()))?;
+                inputs.check().map_err(|e| Failure::error(DynamicsError::Input(e).to_string()))?;
                 Some(built)
             }
         };
         self.params = s.params;
         self.start_time = s.start_time;
-        self.inputs.copy_from_slice(&s.inputs);
+        self.inputs = inputs;
         self.outputs_valid = false;
         match (replacement, &s.sim) {
             (Some(built), Some((x, v, a))) => {
@@ -498,10 +415,9 @@ impl Instance {
                     self.sim = Some(sim);
                     self.sim_params = Some(self.params);
                 }
-                self.fill_inputs();
                 if let Some(sim) = self.sim.as_mut() {
                     // checked above: neither can fail
-                    sim.set_inputs(&self.io_in).map_err(|e| Failure::error(e.to_string()))?;
+                    sim.set_inputs(&self.inputs).map_err(|e| Failure::error(e.to_string()))?;
                     sim.set_state(s.time, x, v, a).map_err(|e| Failure::error(e.to_string()))?;
                 }
                 self.sim_initialised = true;

@@ -6,6 +6,8 @@ pub mod config;
 pub mod ffi;
 pub mod instance;
 pub mod package;
+pub mod params;
 pub mod state;
+pub mod status;
 pub mod variables;
 pub mod xml;
