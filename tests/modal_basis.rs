@@ -60,7 +60,7 @@ fn hermitian_path_for_the_conservative_problem_matches_the_general_eigensolver()
 fn lanczos_lowest_modes_equal_the_dense_solver() {
     use ffr_blade::linalg::lanczos::lowest_modes;
     use ffr_blade::linalg::eigen::symmetric_eigen;
-    let wright = ffr_blade::io::bmodes::read_deck(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/bmodes/03_rotating_uniform_blade/rotating_blade.bmi"))).unwrap();
+    let wright = ffr_blade::io::load_blade(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/bmodes/03_rotating_uniform_blade/rotating_blade.bmi"))).unwrap();
     let mut default = ffr_blade::io::default_blade();
     default.discretisation = Discretisation::Uniform(20);
     for blade in [wright, default] {

@@ -2,7 +2,7 @@
 //! embedded default blade when there are no resources. The GUID is a hash of exactly these
 //! inputs, so the binary can check that it was given the modelDescription of its resources.
 
-use crate::io::{bmodes, toml_blade, DEFAULT_BLADE_TOML};
+use crate::io::{BladeKind, BladeSource, DEFAULT_BLADE_TOML};
 use crate::model::{AeroLayout, Blade};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -120,24 +120,17 @@ pub fn load(resources: Option<&Path>) -> Result<FmuBlade, String> {
         Ok(dir.join(name))
     };
     let blade_path = safe(&cfg.blade)?;
-    let bytes = std::fs::read(&blade_path).map_err(|e| format!("cannot read {}: {e}", blade_path.display()))?;
-    let mut files: Vec<Vec<u8>> = vec![bytes.clone()];
-    let mut blade = if blade_path.extension().is_some_and(|e| e.eq_ignore_ascii_case("bmi")) {
-        let sec_name = cfg.section_file.clone().ok_or_else(|| format!("{}: a BModes blade needs `section_file`", cfg_path.display()))?;
-        let sec_path = safe(&sec_name)?;
-        let sec = std::fs::read(&sec_path).map_err(|e| format!("cannot read {}: {e}", sec_path.display()))?;
-        files.push(sec.clone());
-        let text = String::from_utf8(bytes).map_err(|_| format!("{} is not text", blade_path.display()))?;
-        let sec_text = String::from_utf8(sec).map_err(|_| format!("{} is not text", sec_path.display()))?;
-        bmodes::parse_deck(&text, &blade_path.display().to_string(), |_| Ok((sec_path.display().to_string(), sec_text.clone()))).map_err(|e| e.to_string())?
-    } else {
-        let text = String::from_utf8(bytes).map_err(|_| format!("{} is not UTF-8 text", blade_path.display()))?;
-        toml_blade::parse(&text, &blade_path.display().to_string()).map_err(|e| e.to_string())?
-    };
+    let section = cfg.section_file.as_deref().map(safe).transpose()?;
+    let section_name = section.as_ref().and_then(|p| p.file_name()).and_then(|n| n.to_str());
+    if BladeKind::of(&blade_path) == BladeKind::BModes && section_name.is_none() {
+        return Err(format!("{}: a BModes blade needs `section_file`", cfg_path.display()));
+    }
+    let source = BladeSource::read_with_section(&blade_path, section_name).map_err(|e| e.to_string())?;
+    let mut blade = source.parse().map_err(|e| e.to_string())?;
+    let files: Vec<&[u8]> = source.files().map(|f| f.bytes.as_slice()).collect();
     apply_stations(&mut blade, cfg.stations);
     check(&blade)?;
-    let refs: Vec<&[u8]> = files.iter().map(|v| v.as_slice()).collect();
-    Ok(FmuBlade { guid: guid(&text, &refs), blade })
+    Ok(FmuBlade { guid: guid(&text, &files), blade })
 }
 
 /// Turns an FMI resource location (a file URI, or a plain path) into a directory path.

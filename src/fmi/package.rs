@@ -1,9 +1,10 @@
 //! Builds a `.fmu`: modelDescription.xml, binaries/linux64/ffr_blade.so, resources/ (fmu.toml
 //! and the blade files) and documentation/index.html, zipped.
 
-use crate::fmi::config::{self, CONFIG_FILE};
-use crate::fmi::variables::MODEL_IDENTIFIER;
-use crate::fmi::xml;
+use super::config::{self, CONFIG_FILE};
+use super::variables::MODEL_IDENTIFIER;
+use super::xml;
+use crate::io::BladeSource;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -29,30 +30,9 @@ pub fn default_binary() -> Option<PathBuf> {
 /// Writes the FMU; returns its GUID.
 pub fn package(spec: &PackageSpec) -> Result<String, String> {
     // files that go to resources/ (name, bytes) and the fmu.toml naming them
-    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
-    let mut section = None;
-    if let Some(p) = spec.blade {
-        let name = p.file_name().and_then(|n| n.to_str()).ok_or_else(|| format!("{}: not a file name", p.display()))?.to_string();
-        let bytes = std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
-        if name.to_ascii_lowercase().ends_with(".bmi") {
-            // the section file is the deck's only quoted value (`sec_props_file`)
-            let text = String::from_utf8_lossy(&bytes).to_string();
-            let sec = text
-                .lines()
-                .find_map(|l| {
-                    let t = l.trim_start();
-                    let q = t.chars().next().filter(|c| *c == '\'' || *c == '"')?;
-                    t[1..].split(q).next().map(|s| s.to_string())
-                })
-                .ok_or_else(|| format!("{}: no section file named", p.display()))?;
-            let sp = p.parent().unwrap_or(Path::new(".")).join(&sec);
-            let sb = std::fs::read(&sp).map_err(|e| format!("cannot read {}: {e}", sp.display()))?;
-            let sec_name = Path::new(&sec).file_name().and_then(|n| n.to_str()).unwrap_or("sections.dat").to_string();
-            files.push((sec_name.clone(), sb));
-            section = Some(sec_name);
-        }
-        files.insert(0, (name, bytes));
-    }
+    let source = spec.blade.map(BladeSource::read).transpose().map_err(|e| e.to_string())?;
+    let files: Vec<(String, Vec<u8>)> = source.iter().flat_map(|s| s.files()).map(|f| (f.name.clone(), f.bytes.clone())).collect();
+    let section = source.as_ref().and_then(|s| s.section.as_ref()).map(|f| f.name.clone());
     // the embedded blade with its own station layout needs no resources at all
     let embedded_default = spec.blade.is_none() && spec.stations.is_none();
     let cfg = config::config_text(spec.blade.map(|_| files[0].0.as_str()), section.as_deref(), spec.stations);

@@ -16,7 +16,6 @@
 use super::BladeFileError;
 use crate::model::blade::{Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
 use nalgebra::{Matrix3, Vector3};
-use std::path::Path;
 
 /// A cursor over the value lines of a file.
 struct Values<'a> {
@@ -108,22 +107,19 @@ impl<'a> Values<'a> {
     }
 }
 
-fn read_text(path: &Path) -> Result<String, BladeFileError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| BladeFileError::single(&name, None, format!("cannot read the file: {e}")))?;
-    String::from_utf8(bytes).map_err(|e| {
-        BladeFileError::single(&name, None, format!("is not text (invalid UTF-8 at byte {}): not a BModes file", e.utf8_error().valid_up_to()))
-    })
-}
-
-/// Reads a BModes deck from the main `.bmi` file; the section file is looked up beside it.
-pub fn read_deck(path: &Path) -> Result<Blade, BladeFileError> {
-    let text = read_text(path)?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    parse_deck(&text, &path.display().to_string(), |name| {
-        let p = dir.join(name);
-        read_text(&p).map(|t| (p.display().to_string(), t))
-    })
+/// The section-property file a deck names (its `sec_props_file`), read by the parser
+/// itself so that the two cannot disagree.
+pub fn section_file_name(text: &str, file: &str) -> Result<String, BladeFileError> {
+    let named = std::cell::RefCell::new(None);
+    let r = parse_deck(text, file, |name| {
+        *named.borrow_mut() = Some(name.to_string());
+        Err(BladeFileError::single(file, None, "(section file lookup)"))
+    });
+    match (named.into_inner(), r) {
+        (Some(name), _) => Ok(name),
+        (None, Err(e)) => Err(e),
+        (None, Ok(_)) => Err(BladeFileError::single(file, None, "the deck names no section-property file (sec_props_file)")),
+    }
 }
 
 /// Parses a deck; `section_file` loads the named section-property file (name, text).

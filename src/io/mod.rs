@@ -1,9 +1,12 @@
-//! Blade files: our TOML format ([`toml_blade`]), BModes decks ([`bmodes`]) and the embedded
-//! default blade. Every reader returns a validated [`Blade`] or a [`BladeFileError`] that
+//! Blade files: our TOML format ([`toml_blade`]), BModes decks ([`bmodes`]), read once as a
+//! [`BladeSource`] (kind, bytes, the files it names), and the embedded default blade. Every reader returns a validated [`Blade`] or a [`BladeFileError`] that
 //! names the file, the line where known, the station or field and the rule broken.
 
 pub mod bmodes;
+pub mod source;
 pub mod toml_blade;
+
+pub use source::{BladeKind, BladeSource};
 
 use crate::model::blade::{Blade, Violation};
 use std::path::Path;
@@ -58,18 +61,10 @@ impl BladeFileError {
     }
 }
 
-/// Reads a blade from a file: `.bmi` as a BModes deck, anything else as TOML.
+/// Reads a blade from a file: `.bmi` as a BModes deck, anything else as TOML
+/// ([`source::BladeKind`]).
 pub fn load_blade(path: &Path) -> Result<Blade, BladeFileError> {
-    let name = path.display().to_string();
-    let is_bmi = path.extension().map(|e| e.eq_ignore_ascii_case("bmi")).unwrap_or(false);
-    if is_bmi {
-        return bmodes::read_deck(path);
-    }
-    let bytes = std::fs::read(path).map_err(|e| BladeFileError::single(&name, None, format!("cannot read the file: {e}")))?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        BladeFileError::single(&name, None, format!("is not UTF-8 text (byte {}): not a TOML blade file", e.utf8_error().valid_up_to()))
-    })?;
-    toml_blade::parse(&text, &name)
+    BladeSource::read(path)?.parse()
 }
 
 /// The embedded default blade.
