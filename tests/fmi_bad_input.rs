@@ -33,108 +33,23 @@ use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
 use ffr_blade::fmi::xml::{scalars, LOG_CATEGORIES};
-use std::collections::{BTreeMap, BTreeSet};
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::collections::BTreeSet;
+use std::ffi::{c_char, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::{Mutex, MutexGuard, OnceLock};
+use std::sync::Mutex;
 
-// ------------------------------------------------------------------------------------------
-// Logger: lines per instance name (tests run in threads; every instance has its own name)
-// ------------------------------------------------------------------------------------------
+mod common;
+use common::fmu::{callbacks, guid, mark, since, stations, unique, Fmu, Line};
 
-#[derive(Clone, Debug)]
-struct Line {
-    status: fmi2Status,
-    category: String,
-    message: String,
+/// Calls whose status the sweep checks (the harness's getters assert success).
+trait Probe {
+    fn get_real_status(&self, vr: u32) -> (fmi2Status, f64);
+    fn last_time(&self) -> (fmi2Status, f64);
 }
 
-static LOG: Mutex<BTreeMap<String, Vec<Line>>> = Mutex::new(BTreeMap::new());
-
-fn log() -> MutexGuard<'static, BTreeMap<String, Vec<Line>>> {
-    LOG.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// On x86-64 System V a variadic call passes its first six integer arguments in the same
-/// registers as a fixed one, so the single "%s" argument can be read as a sixth parameter.
-/// Never panics (a panic here would abort: it is called from `extern "C"` code).
-unsafe extern "C" fn logger(_env: *mut c_void, name: *const c_char, status: i32, cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
-    let s = |p: *const c_char| if p.is_null() { "<NULL>".to_string() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
-    let fmt_s = s(fmt);
-    let message = if fmt_s == "%s" { s(msg) } else { format!("<logger called with format {fmt_s:?}, not \"%s\">") };
-    log().entry(s(name)).or_default().push(Line { status, category: s(cat), message });
-}
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        // SAFETY: see `logger`.
-        logger: Some(unsafe { std::mem::transmute::<unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, *const c_char), fmi2CallbackLogger>(logger) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    }
-}
-
-fn mark(name: &str) -> usize {
-    log().get(name).map_or(0, |v| v.len())
-}
-
-fn since(name: &str, m: usize) -> Vec<Line> {
-    log().get(name).map(|v| v[m.min(v.len())..].to_vec()).unwrap_or_default()
-}
-
-// ------------------------------------------------------------------------------------------
-// Instances and states
-// ------------------------------------------------------------------------------------------
-
-fn guid() -> &'static CStr {
-    static G: OnceLock<CString> = OnceLock::new();
-    G.get_or_init(|| CString::new(config::embedded(None).unwrap().guid).unwrap())
-}
-
-fn stations() -> usize {
-    static N: OnceLock<usize> = OnceLock::new();
-    *N.get_or_init(|| config::embedded(None).unwrap().blade.aero.stations.len())
-}
-
-static NEXT: AtomicUsize = AtomicUsize::new(0);
-
-struct Fmu {
-    c: fmi2Component,
-    name: String,
-    logging: bool,
-    _cb: Box<fmi2CallbackFunctions>,
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        if !self.c.is_null() {
-            unsafe { fmi2FreeInstance(self.c) }
-        }
-    }
-}
-
-impl Fmu {
-    fn new(logging: bool) -> Fmu {
-        let name = format!("bad-input-{}", NEXT.fetch_add(1, Ordering::Relaxed));
-        let cb = Box::new(callbacks());
-        let n = CString::new(name.clone()).unwrap();
-        let c = unsafe { fmi2Instantiate(n.as_ptr(), fmi2CoSimulation, guid().as_ptr(), null(), &*cb, 0, logging as i32) };
-        assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", since(&name, 0));
-        Fmu { c, name, logging, _cb: cb }
-    }
-    fn mark(&self) -> usize {
-        mark(&self.name)
-    }
-    fn since(&self, m: usize) -> Vec<Line> {
-        since(&self.name, m)
-    }
-    fn set_real(&self, vr: u32, v: f64) -> fmi2Status {
-        unsafe { fmi2SetReal(self.c, &vr, 1, &v) }
-    }
-    fn get_real(&self, vr: u32) -> (fmi2Status, f64) {
+impl Probe for Fmu {
+    fn get_real_status(&self, vr: u32) -> (fmi2Status, f64) {
         let mut v = f64::NAN;
         let s = unsafe { fmi2GetReal(self.c, &vr, 1, &mut v) };
         (s, v)
@@ -200,7 +115,7 @@ fn aero_vr(i: usize, off: u32, k: u32) -> u32 {
 /// A fresh instance in state `st` (start time 0; stepFailed at t = 1 ms; error: after a
 /// refused NaN input in stepComplete).
 fn make(st: St, logging: bool) -> Fmu {
-    let f = Fmu::new(logging);
+    let f = Fmu::new("bad-input", logging);
     if st == St::I {
         return f;
     }
@@ -842,7 +757,7 @@ fn g_instantiate() -> Vec<Case> {
         expect_null: bool,
         names: Vec<String>,
     }
-    let uniq = || format!("inst-{}", NEXT.fetch_add(1, Ordering::Relaxed));
+    let uniq = || unique("inst");
     let g = || Some(guid().to_owned());
     let cs = |s: &str| Some(CString::new(s).unwrap());
     let wrong_guid = "{00000000-0000-4000-8000-000000000000}";
@@ -1187,7 +1102,7 @@ fn g_non_finite() -> Vec<Case> {
                 let mut case = check(&f, "fmi2SetReal", Class::NonFinite, format!("`{}` = {}, in {}", v.name, fmt_f(x), st.label()), Want::error(&[v.name.as_str(), "finite"], "Terminated"), || f.set_real(v.vr, x));
                 // refused, so not applied: the start value is still there (GetReal is legal
                 // in Terminated)
-                let (s, got) = f.get_real(v.vr);
+                let (s, got) = f.get_real_status(v.vr);
                 if s != fmi2OK || got != start_value(&v) {
                     case.problems.push(format!("read back {} = {} (status {}), the start value is {}", v.name, got, sname(s), start_value(&v)));
                 }
@@ -1229,7 +1144,7 @@ fn g_range() -> Vec<Case> {
         let desc = format!("`{name}` = {}{}", fmt_f(x), if legal { " (legal)" } else { "" });
         let mut case = check(&f, a.name(), Class::Range, desc, want, || unsafe { access(a, f.c, &vr, 1, Some(&[x])) });
         if let (false, Some(start)) = (legal, read_back) {
-            let (s, got) = f.get_real(vr);
+            let (s, got) = f.get_real_status(vr);
             if s != fmi2OK || got != start {
                 case.problems.push(format!("read back {got} (status {}), the start value is {start}", sname(s)));
             }
@@ -1605,7 +1520,7 @@ fn g_recovery() -> Vec<Case> {
         req("step", unsafe { fmi2DoStep(f.c, 0.0, 1e-3, 0) }, fmi2OK, &f);
         let mut saved: fmi2FMUstate = null_mut();
         req("get", unsafe { fmi2GetFMUstate(f.c, &mut saved) }, fmi2OK, &f);
-        let (_, tip) = f.get_real(VR_TIP_DISP + 2);
+        let (_, tip) = f.get_real_status(VR_TIP_DISP + 2);
         out.push(check(&f, func, Class::Recovery, format!("error by {desc}, in stepComplete with a saved state"), Want::error(&[named], "Terminated"), || fail(&f)));
         out.push(check(&f, "fmi2SetFMUstate", Class::Recovery, format!("restore a saved state after {desc}"), Want::ok("StepComplete"), || unsafe { fmi2SetFMUstate(f.c, saved) }));
         let mut case = check(&f, "fmi2DoStep", Class::Recovery, format!("step after restoring, after {desc}"), Want::ok("StepComplete"), || unsafe { fmi2DoStep(f.c, 1e-3, 1e-3, 0) });
@@ -1613,7 +1528,7 @@ fn g_recovery() -> Vec<Case> {
         req("omega", g.set_real(VR_HUB_OMEGA + 2, 30.0), fmi2OK, &g);
         req("step", unsafe { fmi2DoStep(g.c, 0.0, 1e-3, 0) }, fmi2OK, &g);
         req("step", unsafe { fmi2DoStep(g.c, 1e-3, 1e-3, 0) }, fmi2OK, &g);
-        let (a, b) = (f.get_real(VR_TIP_DISP + 2).1, g.get_real(VR_TIP_DISP + 2).1);
+        let (a, b) = (f.get_real_status(VR_TIP_DISP + 2).1, g.get_real_status(VR_TIP_DISP + 2).1);
         if a != b || !tip.is_finite() {
             case.problems.push(format!("tip displacement {a} after the restored step, {b} without the error"));
         }
@@ -1640,7 +1555,7 @@ fn g_recovery() -> Vec<Case> {
     req("step", unsafe { fmi2DoStep(f.c, 0.0, 1e-3, 0) }, fmi2OK, &f);
     let mut good: fmi2FMUstate = null_mut();
     req("get", unsafe { fmi2GetFMUstate(f.c, &mut good) }, fmi2OK, &f);
-    let tip_before = f.get_real(VR_TIP_DISP + 2).1;
+    let tip_before = f.get_real_status(VR_TIP_DISP + 2).1;
     let mut bytes = snapshot(&f);
     bytes[diff[0]] = bb[diff[0]];
     bytes[diff[1]] = 0xff; // 255 modes, more than the model's coordinates
@@ -1653,7 +1568,7 @@ fn g_recovery() -> Vec<Case> {
     // nothing of the refused bytes may stick: parameters and outputs are those from before
     let mut modal_after = -1;
     unsafe { fmi2GetBoolean(f.c, &VR_MODAL, 1, &mut modal_after) };
-    let tip_after = f.get_real(VR_TIP_DISP + 2).1;
+    let tip_after = f.get_real_status(VR_TIP_DISP + 2).1;
     if modal_after != 0 || tip_after != tip_before {
         problems.push(format!("half applied: modal = {modal_after}, tip displacement {tip_after} (before: {tip_before})"));
     }
@@ -1687,7 +1602,7 @@ fn g_recovery() -> Vec<Case> {
     // reference: an instance that never had a simulator, terminated by an unrelated error
     let reference = make(St::I, false);
     req("NaN input", reference.set_real(VR_HUB_OMEGA, f64::NAN), fmi2Error, &reference);
-    let (a, b) = (fresh.get_real(VR_TIP_DISP + 2), reference.get_real(VR_TIP_DISP + 2));
+    let (a, b) = (fresh.get_real_status(VR_TIP_DISP + 2), reference.get_real_status(VR_TIP_DISP + 2));
     let mut modal_after = -1;
     unsafe { fmi2GetBoolean(fresh.c, &VR_MODAL, 1, &mut modal_after) };
     if a != b || modal_after != 0 {
@@ -1711,7 +1626,7 @@ fn g_recovery() -> Vec<Case> {
     req("step", unsafe { fmi2DoStep(g.c, 1e-3, 1e-3, 0) }, fmi2OK, &g);
     let mut modal = -1;
     unsafe { fmi2GetBoolean(f.c, &VR_MODAL, 1, &mut modal) };
-    let (x, y) = (f.get_real(VR_TIP_DISP + 2).1, g.get_real(VR_TIP_DISP + 2).1);
+    let (x, y) = (f.get_real_status(VR_TIP_DISP + 2).1, g.get_real_status(VR_TIP_DISP + 2).1);
     if x != y || modal != 0 {
         case.problems.push(format!("after the restore: modal = {modal}, tip displacement {x}, {y} without the refused state"));
     }

@@ -7,74 +7,29 @@ use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
 use ffr_blade::sim::{DynamicsOptions, Inputs, Outputs, Simulator};
 use nalgebra::Vector3;
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
+use std::ffi::{c_char, CStr, CString};
 
-static LOG: Mutex<Vec<(String, i32, String)>> = Mutex::new(Vec::new());
-
-/// A logger for the tests. On x86-64 System V a variadic call passes its first six integer
-/// arguments in the same registers as a fixed one, so reading the single "%s" argument as a
-/// sixth parameter is what a C logger with vsnprintf would see.
-unsafe extern "C" fn logger(_env: *mut c_void, name: *const c_char, status: i32, _cat: *const c_char, fmt: *const c_char, msg: *const c_char) {
-    assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s", "the logger must be called with \"%s\"");
-    LOG.lock().unwrap().push((CStr::from_ptr(name).to_string_lossy().into_owned(), status, CStr::from_ptr(msg).to_string_lossy().into_owned()));
-}
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        // SAFETY: see `logger`.
-        logger: Some(unsafe { std::mem::transmute::<unsafe extern "C" fn(*mut c_void, *const c_char, i32, *const c_char, *const c_char, *const c_char), fmi2CallbackLogger>(logger) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    }
-}
-
-fn logged(fragment: &str) -> bool {
-    LOG.lock().unwrap().iter().any(|(_, _, m)| m.contains(fragment))
-}
-
-struct Fmu {
-    c: fmi2Component,
-    _cb: Box<fmi2CallbackFunctions>,
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        unsafe { fmi2FreeInstance(self.c) }
-    }
-}
+mod common;
+use common::fmu::{callbacks, logged, since, unique, Fmu};
 
 fn guid() -> CString {
-    CString::new(config::embedded(None).unwrap().guid).unwrap()
+    common::fmu::guid().to_owned()
 }
 
 fn instantiate(guid: &CStr) -> Option<Fmu> {
-    let cb = Box::new(callbacks());
-    let name = CString::new("test").unwrap();
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0) };
-    (!c.is_null()).then_some(Fmu { c, _cb: cb })
+    Fmu::instantiate(&unique("test"), guid, None, callbacks(), false)
 }
 
 fn initialised() -> Fmu {
-    let f = instantiate(&guid()).unwrap();
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK);
-    }
-    f
+    Fmu::initialised("test")
 }
 
 fn set(f: &Fmu, vr: u32, v: f64) -> fmi2Status {
-    unsafe { fmi2SetReal(f.c, &vr, 1, &v) }
+    f.set_real(vr, v)
 }
 
 fn get(f: &Fmu, vr: u32) -> f64 {
-    let mut v = f64::NAN;
-    assert_eq!(unsafe { fmi2GetReal(f.c, &vr, 1, &mut v) }, fmi2OK);
-    v
+    f.get_real(vr)
 }
 
 fn aero_force_z(i: usize) -> u32 {
@@ -401,13 +356,8 @@ fn a_packaged_blade_loads_from_a_resources_directory_with_spaces_and_percent() {
         o => format!("%{o:02X}"),
     }).collect();
     for uri in [format!("file://{enc}"), format!("file://{enc}/"), format!("file:{enc}")] {
-        let cb = Box::new(callbacks());
-        let name = CString::new("res").unwrap();
         let g = CString::new(expected.guid.clone()).unwrap();
-        let u = CString::new(uri.clone()).unwrap();
-        let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, g.as_ptr(), u.as_ptr(), &*cb, 0, 0) };
-        assert!(!c.is_null(), "{uri}");
-        let f = Fmu { c, _cb: cb };
+        let f = Fmu::instantiate(&unique("res"), &g, Some(&uri), callbacks(), false).unwrap_or_else(|| panic!("{uri}"));
         let mut n = 0;
         let vr = VR_STATIONS;
         unsafe {
@@ -422,21 +372,13 @@ fn a_packaged_blade_loads_from_a_resources_directory_with_spaces_and_percent() {
 }
 
 fn instantiate_at(guid: &CStr, uri: &str) -> Option<Fmu> {
-    let cb = Box::new(callbacks());
-    let name = CString::new("at").unwrap();
-    let u = CString::new(uri).unwrap();
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), u.as_ptr(), &*cb, 0, 0) };
-    (!c.is_null()).then_some(Fmu { c, _cb: cb })
+    Fmu::instantiate(&unique("at"), guid, Some(uri), callbacks(), false)
 }
 
 #[test]
 fn logging_on_is_honoured() {
     let count = |on: i32, name: &str| {
-        let cb = Box::new(callbacks());
-        let n = CString::new(name).unwrap();
-        let g = guid();
-        let c = unsafe { fmi2Instantiate(n.as_ptr(), fmi2CoSimulation, g.as_ptr(), std::ptr::null(), &*cb, 0, on) };
-        let f = Fmu { c, _cb: cb };
+        let f = Fmu::instantiate(name, &guid(), None, callbacks(), on != 0).unwrap();
         unsafe {
             fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0);
             fmi2EnterInitializationMode(f.c);
@@ -445,9 +387,8 @@ fn logging_on_is_honoured() {
             assert_eq!(fmi2DoStep(f.c, 0.0, -1.0, 0), fmi2Error);
         }
         drop(f);
-        let log = LOG.lock().unwrap();
-        let mine: Vec<&(String, i32, String)> = log.iter().filter(|(i, _, _)| i == name).collect();
-        (mine.iter().filter(|(_, s, _)| *s == fmi2OK).count(), mine.iter().filter(|(_, s, _)| *s == fmi2Error).count())
+        let mine = since(name, 0);
+        (mine.iter().filter(|l| l.status == fmi2OK).count(), mine.iter().filter(|l| l.status == fmi2Error).count())
     };
     let (info_off, err_off) = count(0, "logging-off");
     let (info_on, err_on) = count(1, "logging-on");

@@ -1,11 +1,11 @@
 //! fmi2DoStep allocates nothing: a counting global allocator around the whole test binary.
 #![cfg(target_arch = "x86_64")]
 
-use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::ffi::CString;
+mod common;
+use common::fmu::{guid, silent_callbacks, Fmu};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
@@ -29,16 +29,11 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn steps(modal: bool) -> usize {
-    let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
-    let guid = CString::new(config::embedded(None).unwrap().guid).unwrap();
-    let name = CString::new("alloc").unwrap();
+    let f = Fmu::instantiate("alloc", guid(), None, silent_callbacks(), false).unwrap();
+    f.enter_initialization();
+    assert_eq!(f.set_boolean(VR_MODAL, modal), fmi2OK);
+    let c = f.c;
     unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 0);
-        assert!(!c.is_null());
-        fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
-        fmi2EnterInitializationMode(c);
-        let (vm, b) = (VR_MODAL, modal as i32);
-        fmi2SetBoolean(c, &vm, 1, &b);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
         let mut t = 0.0;
         let vr_w = VR_HUB_OMEGA + 2;
@@ -67,7 +62,7 @@ fn steps(modal: bool) -> usize {
             t += h;
         }
         let after = ALLOCS.load(Ordering::SeqCst);
-        fmi2FreeInstance(c);
+        drop(f);
         after - before
     }
 }

@@ -1,39 +1,19 @@
 //! Long runs and concurrency through the C API (issue 5).
 #![cfg(target_arch = "x86_64")]
 
-use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
-use std::ffi::CString;
 
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() }
-}
-
-struct Fmu(fmi2Component, #[allow(dead_code)] Box<fmi2CallbackFunctions>);
-unsafe impl Send for Fmu {}
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        unsafe { fmi2FreeInstance(self.0) }
-    }
-}
+mod common;
+use common::fmu::{guid, silent_callbacks, unique, Fmu};
 
 fn start(modal: bool, omega: f64) -> Fmu {
-    let cb = Box::new(callbacks());
-    let guid = CString::new(config::embedded(None).unwrap().guid).unwrap();
-    let name = CString::new("r").unwrap();
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*cb, 0, 0);
-        assert!(!c.is_null());
-        fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
-        fmi2EnterInitializationMode(c);
-        let (vm, b) = (VR_MODAL, modal as i32);
-        fmi2SetBoolean(c, &vm, 1, &b);
-        let vw = VR_HUB_OMEGA + 2;
-        fmi2SetReal(c, &vw, 1, &omega);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
-        Fmu(c, cb)
-    }
+    let f = Fmu::instantiate(&unique("r"), guid(), None, silent_callbacks(), false).unwrap();
+    f.enter_initialization();
+    assert_eq!(f.set_boolean(VR_MODAL, modal), fmi2OK);
+    assert_eq!(f.set_real(VR_HUB_OMEGA + 2, omega), fmi2OK);
+    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+    f
 }
 
 fn run(f: &Fmu, steps: usize, seed: f64) -> Vec<f64> {
@@ -45,9 +25,9 @@ fn run(f: &Fmu, steps: usize, seed: f64) -> Vec<f64> {
     for k in 0..steps {
         let load = 800.0 * (seed + 0.01 * k as f64).sin();
         unsafe {
-            fmi2SetReal(f.0, &vr_a, 1, &load);
-            assert_eq!(fmi2DoStep(f.0, t, 1e-3, 0), fmi2OK);
-            fmi2GetReal(f.0, outs.as_ptr(), 4, v.as_mut_ptr());
+            fmi2SetReal(f.c, &vr_a, 1, &load);
+            assert_eq!(fmi2DoStep(f.c, t, 1e-3, 0), fmi2OK);
+            fmi2GetReal(f.c, outs.as_ptr(), 4, v.as_mut_ptr());
         }
         t += 1e-3;
         res.extend_from_slice(&v);
@@ -88,16 +68,16 @@ fn a_million_steps_without_time_drift_or_memory_growth() {
     let mut rss_100k = 0;
     for k in 0..1_000_000u64 {
         // the host accumulates time in floating point; the FMU follows its communication points
-        unsafe { assert_eq!(fmi2DoStep(f.0, t, h, 0), fmi2OK, "step {k} at t = {t}") };
+        unsafe { assert_eq!(fmi2DoStep(f.c, t, h, 0), fmi2OK, "step {k} at t = {t}") };
         t += h;
         if k == 100_000 {
             rss_100k = rss_kib();
         }
     }
     unsafe {
-        fmi2GetReal(f.0, &vr_tip, 1, &mut v);
+        fmi2GetReal(f.c, &vr_tip, 1, &mut v);
         let mut last = 0.0;
-        fmi2GetRealStatus(f.0, 2, &mut last);
+        fmi2GetRealStatus(f.c, 2, &mut last);
         assert_eq!(last, t, "the FMU's time is the host's last communication point");
         // and a host on an exact integer grid finds the FMU there too
         assert!((last - 1000.0).abs() < 1e-6, "t = {last} after 10⁶ steps of 1 ms");

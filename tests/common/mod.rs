@@ -2,6 +2,9 @@
 //! problem it checks (../shared/reference/README.md), not from model output.
 #![allow(dead_code)]
 
+#[cfg(target_arch = "x86_64")]
+pub mod fmu;
+
 use ffr_blade::model::{Blade, Damping, Discretisation, RootCondition, Rotor, Section, Station};
 use nalgebra::Vector3;
 
