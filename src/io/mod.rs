@@ -8,7 +8,8 @@ pub mod toml_blade;
 
 pub use source::{BladeKind, BladeSource};
 
-use crate::model::blade::{Blade, Violation};
+use crate::model::blade::Blade;
+use crate::model::validate::Violation;
 use std::path::Path;
 
 /// The embedded default blade (synthetic double-swept hingeless blade), TOML source.

@@ -18,6 +18,7 @@ pub mod mesh;
 pub mod oracle;
 pub mod resultants;
 pub mod section;
+pub mod validate;
 
 pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
 pub use ffr::{FfrModel, ModelOptions};
