@@ -232,6 +232,41 @@ impl BandLu {
             0.0
         }
     }
+    /// Element growth of the factorisation: max over rows of (|L| |D| |Lᵀ|)ᵢᵢ = Σₖ lᵢₖ² |dₖ|
+    /// relative to the largest |diagonal entry| of the factorised matrix. For a symmetric
+    /// matrix the computed L D Lᵀ is the exact factorisation of A + E with
+    /// |E| ≤ γ_{kd+1} |L| |D| |Lᵀ| (Higham, *Accuracy and Stability*, §10.4), and every entry of
+    /// |L| |D| |Lᵀ| is bounded by the geometric mean of two of these diagonal values, so
+    /// ‖E‖_max ≤ γ_{kd+1} · growth · max|Aᵢᵢ|. It is 1 for a positive definite matrix with
+    /// unit diagonal and becomes large only where a small pivot was divided by.
+    pub fn growth(&self) -> f64 {
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let d = &self.lu.data;
+        let mut big: f64 = 0.0;
+        for i in 0..n {
+            let mut s = d[i * w + kd].abs();
+            for k in i.saturating_sub(kd)..i {
+                let l = d[i * w + (k + kd - i)];
+                s += l * l * d[k * w + kd].abs();
+            }
+            big = big.max(s);
+        }
+        if self.scale > 0.0 {
+            big / self.scale
+        } else {
+            f64::INFINITY
+        }
+    }
+    /// The pivots dₖ (the D of L D Lᵀ).
+    pub fn pivots(&self) -> Vec<f64> {
+        let w = 2 * self.lu.kd + 1;
+        (0..self.lu.n).map(|k| self.lu.data[k * w + self.lu.kd]).collect()
+    }
+    /// Largest |diagonal entry| of the factorised matrix.
+    pub fn diagonal_scale(&self) -> f64 {
+        self.scale
+    }
     /// Number of negative pivots. For a symmetric matrix this LU is LDLᵀ with D the pivots,
     /// so by Sylvester's law of inertia this is the number of negative eigenvalues.
     pub fn negative_pivots(&self) -> usize {

@@ -78,7 +78,7 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
     let extra = (count / 2).clamp(3, 4);
     // the speeds are independent: solve them on all cores, then track sequentially
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(speeds.len().max(1));
-    let solve = |si: usize| modes_at(model, &steady_rotation(rotor, speeds[si]), if si == 0 { count } else { count + extra });
+    let solve = |si: usize| modes_at(model, &steady_rotation(rotor, speeds[si]), if si == 0 { count } else { (count + extra).min(model.n.max(count)) });
     let mut all: Vec<Option<Result<Vec<Mode>, ModalError>>> = (0..speeds.len()).map(|_| None).collect();
     if workers <= 1 {
         for (si, slot) in all.iter_mut().enumerate() {

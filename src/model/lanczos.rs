@@ -10,8 +10,9 @@
 //! below 1e-10 of its eigenvalue, and a Sturm count (the number of negative pivots of the
 //! LDLᵀ of K − σM, σ in a gap just above the wanted modes, equals the number of eigenvalues
 //! below σ) confirms that no mode was skipped, as a plain Lanczos iteration can do with
-//! (nearly) repeated eigenvalues. Otherwise the caller uses the dense solver. K must be
-//! positive definite (every pivot positive): a rotating blade whose stiffness at this
+//! (nearly) repeated eigenvalues; the count is trusted where the unpivoted factorisation is
+//! backward stable and σ is far enough from its neighbours ([`super::eigen::inertia_check`]).
+//! Otherwise the caller uses the dense solver. K must be positive definite (every pivot positive): a rotating blade whose stiffness at this
 //! speed is singular or indefinite (a hinged lag mode, a divergent one) takes the dense
 //! path.
 
@@ -87,18 +88,52 @@ impl Basis {
 
 /// The `count` lowest eigenpairs of K φ = λ M φ (K, M symmetric band, M positive definite),
 /// or `None` where this method cannot vouch for them (see the module documentation).
+/// [`super::eigen::undamped_basis`] is the checked entry point used by the analyses; this
+/// one works in the caller's variables.
 pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
+    let found = ritz_pairs(k, m, count).ok()?;
+    sturm_confirmed(k, m, (found.lam, found.phi), found.k_factor)
+}
+
+/// Why the Lanczos iteration gave no converged set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Decline {
+    /// count + 3 > n: too few DOFs for the Krylov space (the dense solver is exact here).
+    TooFewDofs,
+    /// K has a zero, negative or non-finite pivot: not positive definite (a hinged or
+    /// divergent mode), so K⁻¹M is not the operator of this method.
+    NotPositiveDefinite,
+    /// The Krylov space reached its capacity (`steps` vectors) without every wanted
+    /// residual below the tolerance.
+    NotConverged { steps: usize },
+    /// No new direction could be found after an invariant subspace (breakdown).
+    Breakdown,
+}
+
+/// Converged Ritz pairs of the `count` + 2 lowest modes, not yet checked by a Sturm count.
+pub struct RitzPairs {
+    /// count + 3 eigenvalues ascending (the last one is not necessarily converged).
+    pub lam: Vec<f64>,
+    /// count + 2 M-orthonormal Ritz vectors as columns.
+    pub phi: Mat<f64>,
+    /// LDLᵀ of K (all pivots positive).
+    pub k_factor: BandLu,
+}
+
+/// The Krylov iteration of [`lowest_modes`] without its acceptance test: `count` + 2 Ritz
+/// pairs whose residuals ‖K⁻¹Mφ − θφ‖_M are below 1e-10 θ, or why there are none.
+pub fn ritz_pairs(k: &Band, m: &Band, count: usize) -> Result<RitzPairs, Decline> {
     let n = k.n();
     let kd = k.kd();
     // converge two more than wanted so that the Sturm cut can be placed in the wider gap
     let target = count + 2;
     if count == 0 || target + 1 > n {
-        return None;
+        return Err(Decline::TooFewDofs);
     }
     let mut k_factor = BandLu::new(n, kd);
-    k_factor.factor(k).ok()?;
+    k_factor.factor(k).map_err(|_| Decline::NotPositiveDefinite)?;
     if k_factor.negative_pivots() > 0 {
-        return None;
+        return Err(Decline::NotPositiveDefinite);
     }
     // a Krylov space of 2·target usually suffices; one of 4·target + 16 that has not converged
     // is left to the dense solver
@@ -127,7 +162,7 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
         basis.push(&v, &mv);
         Some(())
     };
-    fresh(0, &mut basis, &k_factor)?;
+    fresh(0, &mut basis, &k_factor).ok_or(Decline::Breakdown)?;
     // a failed convergence check costs more than a few extra steps: start late
     let mut check_at = (2 * target).min(capacity);
     let mut seed = 1u64;
@@ -157,11 +192,11 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
         alpha.push(a);
         let steps = basis.len;
         if steps >= check_at || steps == capacity {
-            if let Some(found) = ritz(&alpha, &beta, b, dropped, &basis, target, steps == n) {
-                return sturm_confirmed(k, m, found, k_factor);
+            if let Some((lam, phi)) = ritz(&alpha, &beta, b, dropped, &basis, target, steps == n) {
+                return Ok(RitzPairs { lam, phi, k_factor });
             }
             if steps == capacity {
-                return None;
+                return Err(Decline::NotConverged { steps });
             }
             check_at = (steps + 4).min(capacity);
         }
@@ -173,7 +208,7 @@ pub fn lowest_modes(k: &Band, m: &Band, count: usize) -> Option<LowestModes> {
             beta.push(b);
         } else {
             // invariant subspace found: continue in the orthogonal complement
-            fresh(seed, &mut basis, &k_factor)?;
+            fresh(seed, &mut basis, &k_factor).ok_or(Decline::Breakdown)?;
             seed += 1;
             beta.push(0.0);
             dropped = dropped.max(b);
@@ -233,9 +268,12 @@ fn sturm_confirmed(k: &Band, m: &Band, (lam, phi): (Vec<f64>, Mat<f64>), k_facto
     shifted.set_combination(&[(1.0, k), (-sigma, m)]);
     let mut f = BandLu::new(k.n(), k.kd());
     f.factor(&shifted).ok()?;
-    // without pivoting the inertia of an indefinite matrix is only trustworthy when no pivot
-    // is small (no element growth); σ is mid-gap, so a small one means trouble
-    if f.smallest_pivot() < 1e-8 || f.negative_pivots() != cut {
+    // without pivoting the inertia of an indefinite matrix is only trustworthy when the
+    // factorisation is backward stable and σ is farther from the neighbouring eigenvalues
+    // than its backward error can move them (see super::eigen::inertia_check)
+    let norm2 = |c: usize| -> f64 { (0..k.n()).map(|r| phi[(r, c)] * phi[(r, c)]).sum() };
+    let near = [(lam[cut - 1], norm2(cut - 1)), (lam[cut], if cut < target { norm2(cut) } else { norm2(cut - 1) })];
+    if super::eigen::inertia_check(&f, k.kd(), sigma, &near).is_err() || f.negative_pivots() != cut {
         return None;
     }
     let phi = phi.subcols(0, count).to_owned();

@@ -8,6 +8,7 @@ pub mod aero;
 pub mod band;
 pub mod blade;
 pub mod campbell;
+pub mod eigen;
 pub mod element;
 pub mod lanczos;
 pub mod ffr;

@@ -20,6 +20,10 @@ pub enum ModalError {
     NoConvergence,
     #[error("the model has no free degrees of freedom")]
     Empty,
+    #[error("{wanted} modes asked for, but the model has only {available} degrees of freedom (at most {available} modes)")]
+    TooManyModes { wanted: usize, available: usize },
+    #[error("at rotor speed {speed:.4} rad/s ({rpm:.2} rpm): {source}", rpm = speed * 30.0 / std::f64::consts::PI)]
+    Basis { speed: f64, source: super::eigen::EigenError },
 }
 
 /// Dominant character of a mode shape.
@@ -187,13 +191,17 @@ pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Ve
 /// As [`modes_at`] with an explicit basis size `basis` (clamped to 1..=n); `basis = n` solves
 /// the full state-space problem.
 ///
-/// The basis comes from the band Lanczos solver where it can vouch for its answer
-/// ([`super::lanczos`]), otherwise from the dense solver; both give the same modes to
-/// round-off (tests/modal_basis.rs compares them).
+/// The basis comes from [`super::eigen::undamped_basis`] (band Lanczos, or the dense solver
+/// on small models), every pair checked against the band matrices; where no path can vouch
+/// for the basis the error names the speed, the mode and why. More modes than DOFs is an
+/// error ([`ModalError::TooManyModes`]).
 pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basis: usize) -> Result<Vec<Mode>, ModalError> {
     let n = model.n;
     if n == 0 {
         return Err(ModalError::Empty);
+    }
+    if count > n {
+        return Err(ModalError::TooManyModes { wanted: count, available: n });
     }
     let nb = basis.clamp(1, n);
     let k = model.stiffness(motion);
@@ -202,14 +210,19 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
     ks.axpy_transposed(0.5, &k);
     let g = model.gyroscopic(&motion.omega);
     let undamped = matches!(model.damping, DampingMatrix::None);
-    if 3 * nb <= n {
-        if let Some(low) = super::lanczos::lowest_modes(&ks, &model.mass, nb) {
-            let (chat, mr) = banded_coupling(model, &g, &low);
-            return gyroscopic_stage(model, &low.lam, low.phi.as_ref(), &chat, &mr, undamped, count);
-        }
+    let speed = motion.omega.norm();
+    let basis_err = |source| ModalError::Basis { speed, source };
+    let low = super::eigen::undamped_basis(&ks, &model.mass, nb).map_err(basis_err)?;
+    if let Some(k_factor) = &low.k_factor {
+        let (chat, mr) = banded_coupling(model, &g, &low.lam, &low.phi, k_factor);
+        return gyroscopic_stage(model, &low.lam, low.phi.as_ref(), &chat, &mr, undamped, count);
     }
-    let m = model.mass.to_dense();
-    let (lam, phi) = symmetric_eigen(&ks.to_dense(), &m)?;
+    // K not positive definite: the quasi-static correction takes the truncated modes
+    // themselves (n is small here: the dense path answered)
+    let (lam, phi) = if nb == n { (low.lam, low.phi) } else {
+        let all = super::eigen::undamped_basis(&ks, &model.mass, n).map_err(basis_err)?;
+        (all.lam, all.phi)
+    };
     let mut c = g.to_dense();
     match &model.damping {
         DampingMatrix::None => {}
@@ -246,11 +259,11 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
 /// ΔM = −Ĉ_RT Λ_T⁻¹ Ĉ_TR only through Φ_T Λ_T⁻¹ Φ_Tᵀ = K⁻¹ − Φ Λ⁻¹ Φᵀ (K positive definite
 /// here), so ΔM = −(Cᵀ Φ)ᵀ K⁻¹ (C Φ) + Ĉ Λ⁻¹ Ĉ, exactly the full-basis value, from nb band
 /// solves.
-fn banded_coupling(model: &FfrModel, g: &super::band::Band, low: &super::lanczos::LowestModes) -> (Mat<f64>, Mat<f64>) {
+fn banded_coupling(model: &FfrModel, g: &super::band::Band, lam: &[f64], phi: &Mat<f64>, k_factor: &super::eigen::ScaledFactor) -> (Mat<f64>, Mat<f64>) {
     let n = model.n;
-    let nb = low.lam.len();
+    let nb = lam.len();
     // all nb columns at once, stored row by row
-    let phi_rows: Vec<f64> = (0..n * nb).map(|k| low.phi[(k / nb, k % nb)]).collect();
+    let phi_rows: Vec<f64> = (0..n * nb).map(|k| phi[(k / nb, k % nb)]).collect();
     let (mut cphi, mut ctphi, mut tmp) = (vec![0.0; n * nb], vec![0.0; n * nb], vec![0.0; n * nb]);
     g.mul_rows(&phi_rows, &mut cphi, nb, false);
     g.mul_rows(&phi_rows, &mut ctphi, nb, true);
@@ -263,8 +276,8 @@ fn banded_coupling(model: &FfrModel, g: &super::band::Band, low: &super::lanczos
             ctphi.iter_mut().zip(&tmp).for_each(|(a, b)| *a += b);
         }
         DampingMatrix::Dense(d) => {
-            let dphi = d * &low.phi;
-            let dtphi = d.transpose() * &low.phi;
+            let dphi = d * phi;
+            let dtphi = d.transpose() * phi;
             for k in 0..n * nb {
                 cphi[k] += dphi[(k / nb, k % nb)];
                 ctphi[k] += dtphi[(k / nb, k % nb)];
@@ -273,11 +286,11 @@ fn banded_coupling(model: &FfrModel, g: &super::band::Band, low: &super::lanczos
     }
     let view = |v: &[f64]| faer::MatRef::from_row_major_slice(v, n, nb).to_owned();
     let c_phi = view(&cphi);
-    let chat = low.phi.transpose() * &c_phi;
-    low.k_factor.solve_rows(&mut cphi, nb); // K⁻¹ C Φ
+    let chat = phi.transpose() * &c_phi;
+    k_factor.solve_rows(&mut cphi, nb); // K⁻¹ C Φ
     let wy = view(&ctphi).transpose() * view(&cphi);
     let mr = Mat::from_fn(nb, nb, |i, k| {
-        let back: f64 = (0..nb).map(|t| chat[(i, t)] * chat[(t, k)] / low.lam[t]).sum();
+        let back: f64 = (0..nb).map(|t| chat[(i, t)] * chat[(t, k)] / lam[t]).sum();
         (if i == k { 1.0 } else { 0.0 }) - (wy[(i, k)] - back)
     });
     (chat, mr)
