@@ -258,6 +258,22 @@ impl BandLu {
             f64::INFINITY
         }
     }
+    /// xᵀ |L| |D| |Lᵀ| x for |x| (Σₖ |dₖ| (Σᵢ |lᵢₖ| |xᵢ|)², lₖₖ = 1): with the componentwise
+    /// backward error |E| ≤ γ_{kd+1} |L| |D| |Lᵀ| of the factorisation, γ_{kd+1} times this
+    /// bounds |xᵀ E x|.
+    pub fn abs_quadratic(&self, x: &[f64]) -> f64 {
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let d = &self.lu.data;
+        let mut y: Vec<f64> = x.iter().map(|v| v.abs()).collect();
+        // y = |L|ᵀ |x|: yₖ = |xₖ| + Σ_{i>k} |lᵢₖ| |xᵢ|
+        for i in 0..n {
+            for k in i.saturating_sub(kd)..i {
+                y[k] += d[i * w + (k + kd - i)].abs() * x[i].abs();
+            }
+        }
+        (0..n).map(|k| d[k * w + kd].abs() * y[k] * y[k]).sum()
+    }
     /// The pivots dₖ (the D of L D Lᵀ).
     pub fn pivots(&self) -> Vec<f64> {
         let w = 2 * self.lu.kd + 1;

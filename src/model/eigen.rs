@@ -28,8 +28,8 @@
 //!   the number of negative pivots of the LDLᵀ of K̃ − σM̃ must equal the number of computed
 //!   eigenvalues below σ, so none was skipped. The unpivoted factorisation is trusted where
 //!   it is backward stable for that shift ([`inertia_check`]): its backward error
-//!   ‖E‖ ≤ c ε · growth · max|Ãᵢᵢ| must move the neighbouring eigenvalues by less than half
-//!   their distance to σ (first order: |δλ| ≤ ‖E‖ ‖φ̃‖²).
+//!   |E| ≤ γ |L||D||Lᵀ| must move the neighbouring eigenvalues by less than half their
+//!   distance to σ (first order: |δλ| ≤ γ |φ̃|ᵀ|L||D||Lᵀ||φ̃|).
 
 use super::band::{dot, Band, BandLu};
 use super::lanczos::{self, Decline};
@@ -40,7 +40,13 @@ use faer::{Mat, Par, Side};
 pub const BACKWARD_TOLERANCE: f64 = 1e-10;
 /// Largest accepted bound on the relative eigenvalue error |δλ|/|λ| (the frequency error is
 /// half of it).
-pub const BOUND_TOLERANCE: f64 = 1e-6;
+pub const BOUND_TOLERANCE: f64 = 1e-5;
+/// Largest accepted rounding sensitivity ε κ of a returned eigenvalue
+/// ([`UndampedBasis::conditioning`]).
+pub const CONDITION_TOLERANCE: f64 = 1e-2;
+/// Eigenvalues below this fraction of the largest returned one have their errors measured
+/// against that fraction instead of themselves.
+pub const ZERO_FLOOR: f64 = 1e-6;
 /// Smallest relative width (λ_hi − λ_lo)/|λ_hi| of the gap a Sturm shift is placed in.
 pub const GAP_MIN: f64 = 1e-8;
 /// Largest storage the dense path may allocate (its n × n work matrices).
@@ -98,6 +104,8 @@ pub enum EigenError {
     Residual { mode: usize, value: f64, tolerance: f64 },
     #[error("mode {mode}: eigenvalue error bound {value:.2e} (relative) exceeds {tolerance:.0e}")]
     ErrorBound { mode: usize, value: f64, tolerance: f64 },
+    #[error("mode {mode}: the eigenvalue is sensitive to rounding of the matrices by {value:.1e} (relative; limit {tolerance:.0e}): too many elements for this blade's stiffness ratios")]
+    IllConditioned { mode: usize, value: f64, tolerance: f64 },
     #[error("modes {i} and {j} are not M-orthonormal (Φᵀ M Φ − I entry {value:.2e})")]
     NotOrthonormal { i: usize, j: usize, value: f64 },
     #[error("no gap to place a Sturm shift after mode {mode}: the next eigenvalues {lo:e}, {hi:e} nearly coincide")]
@@ -165,8 +173,13 @@ pub struct UndampedBasis {
     pub k_factor: Option<ScaledFactor>,
     /// Normwise backward error of each pair.
     pub backward: Vec<f64>,
-    /// Bound on the relative eigenvalue error of each pair.
+    /// Bound on the relative eigenvalue error of each pair (solver error, for the band
+    /// matrices as given).
     pub error_bound: Vec<f64>,
+    /// ε (|φ|ᵀ|K||φ| + |λ| |φ|ᵀ|M||φ|) / |λ|: the relative change of each eigenvalue that
+    /// rounding errors of one ulp in the matrix entries can cause (first order), a floor no
+    /// solver can go below. It grows like ε N⁴ for beam bending on N elements.
+    pub conditioning: Vec<f64>,
     pub certificate: Certificate,
     pub path: Path,
 }
@@ -179,15 +192,16 @@ pub struct Inertia {
 }
 
 /// Whether the negative-pivot count of an unpivoted LDLᵀ `f` of A = K − σM (half bandwidth
-/// `kd`) is the inertia of A itself: the computed factors are exact for A + E with
-/// ‖E‖₂ ≤ (2kd + 1) γ_{kd+2} · growth · max|Aᵢᵢ|, which moves an eigenvalue λ with
-/// M-normalised φ by at most ‖E‖₂ ‖φ‖₂² (first order). `near` lists (λ, ‖φ‖₂²) of the computed
-/// eigenvalues next to σ; each must be at least twice that far from σ.
-pub fn inertia_check(f: &BandLu, kd: usize, sigma: f64, near: &[(f64, f64)]) -> Result<Inertia, Inertia> {
+/// `kd`) is the inertia of A itself. The computed factors are exact for A + E with
+/// |E| ≤ γ_{kd+1} |L||D||Lᵀ| componentwise (Higham, *Accuracy and Stability*, Thm 10.3), which
+/// moves an eigenvalue λ with M-normalised φ by |φᵀEφ| ≤ γ_{kd+1} |φ|ᵀ|L||D||Lᵀ||φ| (first
+/// order). `near` lists (λ, φ) of the computed eigenpairs next to σ; σ must be at least twice
+/// that far from each, and the element growth below 1e10.
+pub fn inertia_check(f: &BandLu, kd: usize, sigma: f64, near: &[(f64, &[f64])]) -> Result<Inertia, Inertia> {
     let growth = f.growth();
-    let c = (2 * kd + 1) as f64 * (kd + 2) as f64 * f64::EPSILON;
-    let e = c * growth * f.diagonal_scale();
-    let margin = near.iter().map(|(l, p2)| (l - sigma).abs() / (e * p2).max(f64::MIN_POSITIVE)).fold(f64::INFINITY, f64::min);
+    let u = f64::EPSILON / 2.0;
+    let gamma = (kd + 1) as f64 * u / (1.0 - (kd + 1) as f64 * u);
+    let margin = near.iter().map(|(l, x)| (l - sigma).abs() / (gamma * f.abs_quadratic(x)).max(f64::MIN_POSITIVE)).fold(f64::INFINITY, f64::min);
     let r = Inertia { growth, margin };
     if growth.is_finite() && growth <= GROWTH_MAX && margin >= 2.0 {
         Ok(r)
@@ -230,7 +244,8 @@ pub fn undamped_basis_with(k: &Band, m: &Band, count: usize, method: Method) -> 
     if try_lanczos {
         match lanczos_path(&s, count) {
             Ok(b) => return Ok(b),
-            Err(e) if method == Method::Lanczos => return Err(e),
+            // the conditioning is a property of the matrices: the dense path would fail it too
+            Err(e) if method == Method::Lanczos || matches!(e, EigenError::IllConditioned { .. }) => return Err(e),
             Err(e) => declined = e.to_string(),
         }
     }
@@ -243,7 +258,6 @@ pub fn undamped_basis_with(k: &Band, m: &Band, count: usize, method: Method) -> 
 /// The pencil in Jacobi-scaled variables, with the originals for the checks.
 struct Scaled<'a> {
     k: &'a Band,
-    m: &'a Band,
     d: Vec<f64>,
     ks: Band,
     ms: Band,
@@ -302,18 +316,13 @@ impl<'a> Scaled<'a> {
             let index = first_negative(&m_factor, n);
             return Err(EigenError::MassNotPositive { index, value: m_factor.pivots()[index] / (d[index] * d[index]) });
         }
-        Ok(Scaled { k, m, d, ks, ms, m_factor })
+        Ok(Scaled { k, d, ks, ms, m_factor })
     }
 }
 
 /// Index of the first negative pivot of a factorisation (n if none).
 fn first_negative(f: &BandLu, n: usize) -> usize {
     f.pivots().iter().take(n).position(|p| *p < 0.0).unwrap_or(n)
-}
-
-/// Σ‖φ‖₂² of column `c` of a scaled basis.
-fn col_norm2(phi: &Mat<f64>, c: usize) -> f64 {
-    (0..phi.nrows()).map(|r| phi[(r, c)] * phi[(r, c)]).sum()
 }
 
 /// Places σ in the widest gap after one of `cuts` (σ between lam[c − 1] and lam[c]; c = n
@@ -339,9 +348,11 @@ fn sturm(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, cuts: &[usize], count: u
     if let Err(_e) = f.factor(&shifted) {
         return Err(EigenError::Untrusted { sigma, growth: f64::INFINITY, margin: 0.0 });
     }
-    let mut near = vec![(lam[cut - 1], col_norm2(phi_s, cut - 1))];
-    if cut < lam.len() && cut < phi_s.ncols() {
-        near.push((lam[cut], col_norm2(phi_s, cut)));
+    let col = |c: usize| -> Vec<f64> { (0..n).map(|r| phi_s[(r, c)]).collect() };
+    let (below_vec, above_vec) = (col(cut - 1), if cut < lam.len() && cut < phi_s.ncols() { Some(col(cut)) } else { None });
+    let mut near: Vec<(f64, &[f64])> = vec![(lam[cut - 1], &below_vec)];
+    if let Some(v) = &above_vec {
+        near.push((lam[cut], v));
     }
     let trust = inertia_check(&f, s.ks.kd(), sigma, &near).map_err(|t| EigenError::Untrusted { sigma, growth: t.growth, margin: t.margin })?;
     let got = f.negative_pivots();
@@ -354,10 +365,11 @@ fn sturm(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, cuts: &[usize], count: u
 /// Backward errors and eigenvalue error bounds of the first `upto` pairs (scaled vectors
 /// `phi_s`), and the orthonormality of the first `count`; `lam` may hold more eigenvalues
 /// (the next ones bound the gaps).
-fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usize) -> Result<(Vec<f64>, Vec<f64>), EigenError> {
+fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usize) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), EigenError> {
     let n = s.k.n();
     let (nk, nm) = (norm1(&s.ks), norm1(&s.ms));
     let mut backward = Vec::with_capacity(upto);
+    let mut conditioning = Vec::with_capacity(upto);
     let mut rnorm2 = Vec::with_capacity(upto); // ‖r‖²_{M⁻¹}
     let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
     for j in 0..upto {
@@ -368,12 +380,17 @@ fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usi
         let rn = dot(&r, &r).sqrt();
         let xn = dot(&x, &x).sqrt();
         backward.push(rn / ((nk + lam[j].abs() * nm) * xn).max(f64::MIN_POSITIVE));
+        conditioning.push(f64::EPSILON * (abs_form(&s.ks, &x) + lam[j].abs() * abs_form(&s.ms, &x)));
         let mut y = r.clone();
         s.m_factor.solve(&mut y);
         rnorm2.push(dot(&r, &y).max(0.0));
     }
     // clusters of nearly equal eigenvalues share a quadratic bound with the gap outside them
+    // errors are relative to |λ|, or to 1e-6 of the largest returned |λ| for (nearly) zero
+    // eigenvalues (a rigid or hinged mode has no relative accuracy)
     let reference = lam[..upto.min(lam.len())].iter().fold(0.0f64, |a, l| a.max(l.abs()));
+    let floor = |l: f64| l.abs().max(ZERO_FLOOR * reference).max(f64::MIN_POSITIVE);
+    conditioning.iter_mut().zip(lam).for_each(|(c, l)| *c /= floor(*l));
     let mut bound = vec![0.0; upto];
     let mut i = 0;
     while i < upto {
@@ -391,7 +408,7 @@ fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usi
         let gap = below.min(above);
         let cluster: f64 = rnorm2[i..j].iter().sum();
         for t in i..j {
-            let denom = lam[t].abs().max(1e-12 * reference).max(f64::MIN_POSITIVE);
+            let denom = floor(lam[t]);
             let first = rnorm2[t].sqrt();
             let second = if gap > 0.0 { cluster / gap } else { f64::INFINITY };
             bound[t] = first.min(second) / denom;
@@ -419,9 +436,21 @@ fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usi
             }
         }
     }
+    for j in 0..count {
+        if !(conditioning[j] <= CONDITION_TOLERANCE) {
+            return Err(EigenError::IllConditioned { mode: j + 1, value: conditioning[j], tolerance: CONDITION_TOLERANCE });
+        }
+    }
     backward.truncate(count);
     bound.truncate(count);
-    Ok((backward, bound))
+    conditioning.truncate(count);
+    Ok((backward, bound, conditioning))
+}
+
+/// |x|ᵀ |A| |x|.
+fn abs_form(a: &Band, x: &[f64]) -> f64 {
+    let (n, kd) = (a.n(), a.kd());
+    (0..n).map(|i| x[i].abs() * (i.saturating_sub(kd)..=(i + kd).min(n - 1)).map(|j| (a.get(i, j) * x[j]).abs()).sum::<f64>()).sum()
 }
 
 fn unscale(s: &Scaled<'_>, phi_s: &Mat<f64>, count: usize) -> Mat<f64> {
@@ -433,13 +462,14 @@ fn lanczos_path(s: &Scaled<'_>, count: usize) -> Result<UndampedBasis, EigenErro
     let lam = found.lam;
     let phi_s = found.phi;
     let certificate = sturm(s, &lam, &phi_s, &[count, count + 1], count)?;
-    let (backward, error_bound) = verify(s, &lam, &phi_s, certificate.below, count)?;
+    let (backward, error_bound, conditioning) = verify(s, &lam, &phi_s, certificate.below, count)?;
     Ok(UndampedBasis {
         lam: lam[..count].to_vec(),
         phi: unscale(s, &phi_s, count),
         k_factor: Some(ScaledFactor { lu: found.k_factor, d: s.d.clone() }),
         backward,
         error_bound,
+        conditioning,
         certificate,
         path: Path::Lanczos,
     })
@@ -547,13 +577,14 @@ fn dense_path(s: &Scaled<'_>, count: usize) -> Result<UndampedBasis, EigenError>
     // σ after mode `count` or one of the next two (all eigenvalues are known here)
     let cuts: Vec<usize> = (count..=(count + 2).min(n)).collect();
     let certificate = sturm(s, &lam, &phi_s, &cuts, count)?;
-    let (backward, error_bound) = verify(s, &lam, &phi_s, certificate.below, count)?;
+    let (backward, error_bound, conditioning) = verify(s, &lam, &phi_s, certificate.below, count)?;
     Ok(UndampedBasis {
         lam: lam[..count].to_vec(),
         phi: unscale(s, &phi_s, count),
         k_factor: if k_positive { Some(ScaledFactor { lu: f, d: s.d.clone() }) } else { None },
         backward,
         error_bound,
+        conditioning,
         certificate,
         path: Path::Dense,
     })

@@ -271,8 +271,9 @@ fn sturm_confirmed(k: &Band, m: &Band, (lam, phi): (Vec<f64>, Mat<f64>), k_facto
     // without pivoting the inertia of an indefinite matrix is only trustworthy when the
     // factorisation is backward stable and σ is farther from the neighbouring eigenvalues
     // than its backward error can move them (see super::eigen::inertia_check)
-    let norm2 = |c: usize| -> f64 { (0..k.n()).map(|r| phi[(r, c)] * phi[(r, c)]).sum() };
-    let near = [(lam[cut - 1], norm2(cut - 1)), (lam[cut], if cut < target { norm2(cut) } else { norm2(cut - 1) })];
+    let col = |c: usize| -> Vec<f64> { (0..k.n()).map(|r| phi[(r, c)]).collect() };
+    let (lo, hi) = (col(cut - 1), col(cut));
+    let near: [(f64, &[f64]); 2] = [(lam[cut - 1], &lo), (lam[cut], &hi)];
     if super::eigen::inertia_check(&f, k.kd(), sigma, &near).is_err() || f.negative_pivots() != cut {
         return None;
     }
