@@ -1,5 +1,7 @@
 //! Prints the cost of one Campbell point (10 modes) and of one internal time step against the
-//! element count, with the fitted growth exponents (used by packaging/bench).
+//! element count, with the fitted growth exponents (used by packaging/bench); then the cost of
+//! a Campbell point on fine meshes (20 … 2000 elements) with its growth exponent, or the
+//! reason a mesh is refused.
 
 use ffr_blade::model::dynamics::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
 use ffr_blade::model::modal::modes_at;
@@ -51,4 +53,32 @@ fn main() {
     }
     let x: Vec<f64> = counts.iter().map(|&n| n as f64).collect();
     println!("fitted growth exponent: campbell point {:.2}, time step {:.2}", fit(&x, &tc), fit(&x, &ts));
+    println!();
+    println!("elements  campbell point at nominal speed, 10 modes (ms)");
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for n in [20usize, 80, 320, 1280, 2000] {
+        blade.discretisation = Discretisation::Uniform(n);
+        let model = FfrModel::new(&blade, ModelOptions::default());
+        let motion = steady_rotation(&blade.rotor, speed);
+        let reps = if n >= 1280 { 3 } else { 5 };
+        let mut refused = None;
+        let c = median((0..reps).map(|_| {
+            let t = Instant::now();
+            if let Err(e) = std::hint::black_box(modes_at(&model, &motion, 10)) {
+                refused = Some(e.to_string());
+            }
+            t.elapsed().as_secs_f64() * 1e3
+        }).collect());
+        match refused {
+            None => {
+                println!("{n:8}  {c:10.2}");
+                xs.push(n as f64);
+                ys.push(c);
+            }
+            Some(e) => println!("{n:8}  {c:10.2}  refused: {e}"),
+        }
+    }
+    if xs.len() >= 2 {
+        println!("fitted growth exponent (answered meshes): campbell point {:.2}", fit(&xs, &ys));
+    }
 }
