@@ -90,6 +90,8 @@ impl std::fmt::Display for Decline {
 pub enum EigenError {
     #[error("the model has no free degrees of freedom")]
     Empty,
+    #[error("stiffness (n, kd) = {k:?} and mass {m:?} differ in shape")]
+    Shape { k: (usize, usize), m: (usize, usize) },
     #[error("no modes asked for")]
     NoModes,
     #[error("{wanted} modes asked for, but the model has only {available} degrees of freedom")]
@@ -226,6 +228,9 @@ pub fn undamped_basis_with(k: &Band, m: &Band, count: usize, method: Method) -> 
     let n = k.n();
     if n == 0 {
         return Err(EigenError::Empty);
+    }
+    if m.n() != n || m.kd() != k.kd() {
+        return Err(EigenError::Shape { k: (n, k.kd()), m: (m.n(), m.kd()) });
     }
     if count == 0 {
         return Err(EigenError::NoModes);
