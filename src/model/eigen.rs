@@ -21,7 +21,8 @@
 //!   [`BACKWARD_TOLERANCE`] (the pair is exact for a pencil perturbed by that relative amount);
 //! - an eigenvalue error bound relative to |λ|: the smaller of the first-order
 //!   (Krylov–Bogoliubov) bound ‖r‖_{M⁻¹} and the quadratic (Kato–Temple) one
-//!   ‖R‖²_{M⁻¹} / gap, R the residuals of the pair's cluster and gap the distance of the
+//!   |λ − ρ| + ‖R‖²_{M⁻¹} / gap about the Rayleigh quotient ρ, R the residuals at ρ of the
+//!   pair's cluster and gap the distance of the
 //!   cluster to the next computed eigenvalue; at most [`BOUND_TOLERANCE`];
 //! - Φᵀ M Φ = I to 1e-8;
 //! - a Sturm count: σ in a gap just above the returned modes (relative width ≥ [`GAP_MIN`]),
@@ -375,7 +376,8 @@ fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usi
     let (nk, nm) = (norm1(&s.ks), norm1(&s.ms));
     let mut backward = Vec::with_capacity(upto);
     let mut conditioning = Vec::with_capacity(upto);
-    let mut rnorm2 = Vec::with_capacity(upto); // ‖r‖²_{M⁻¹}
+    let mut rnorm2 = Vec::with_capacity(upto); // ‖K̃φ̃ − λM̃φ̃‖²_{M⁻¹} / φ̃ᵀM̃φ̃
+    let (mut rho_off, mut rho_norm2) = (Vec::with_capacity(upto), Vec::with_capacity(upto));
     let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
     for j in 0..upto {
         let x: Vec<f64> = (0..n).map(|r| phi_s[(r, j)]).collect();
@@ -388,7 +390,16 @@ fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usi
         conditioning.push(f64::EPSILON * (abs_form(&s.ks, &x) + lam[j].abs() * abs_form(&s.ms, &x)));
         let mut y = r.clone();
         s.m_factor.solve(&mut y);
-        rnorm2.push(dot(&r, &y).max(0.0));
+        // the quadratic bound holds for the Rayleigh quotient ρ of φ̃, not for any λ:
+        // |λ − λ_true| ≤ |λ − ρ| + ‖K̃φ̃ − ρM̃φ̃‖²_{M⁻¹} / (φ̃ᵀM̃φ̃ · gap)
+        let mu = dot(&x, &mx).max(f64::MIN_POSITIVE);
+        let rho = dot(&x, &kx) / mu;
+        let r_rho: Vec<f64> = kx.iter().zip(&mx).map(|(a, b)| a - rho * b).collect();
+        let mut y_rho = r_rho.clone();
+        s.m_factor.solve(&mut y_rho);
+        rnorm2.push(dot(&r, &y).max(0.0) / mu);
+        rho_off.push((lam[j] - rho).abs());
+        rho_norm2.push(dot(&r_rho, &y_rho).max(0.0) / mu);
     }
     // clusters of nearly equal eigenvalues share a quadratic bound with the gap outside them
     // errors are relative to |λ|, or to 1e-6 of the largest returned |λ| for (nearly) zero
@@ -411,11 +422,11 @@ fn verify(s: &Scaled<'_>, lam: &[f64], phi_s: &Mat<f64>, upto: usize, count: usi
         let below = if i > 0 { lam[i] - lam[i - 1] } else { f64::INFINITY };
         let above = if hi < lam.len() { lam[hi] - lam[j - 1] } else { f64::INFINITY };
         let gap = below.min(above);
-        let cluster: f64 = rnorm2[i..j].iter().sum();
+        let cluster: f64 = rho_norm2[i..j].iter().sum();
         for t in i..j {
             let denom = floor(lam[t]);
             let first = rnorm2[t].sqrt();
-            let second = if gap > 0.0 { cluster / gap } else { f64::INFINITY };
+            let second = if gap > 0.0 { rho_off[t] + cluster / gap } else { f64::INFINITY };
             bound[t] = first.min(second) / denom;
         }
         i = j;
@@ -613,6 +624,67 @@ mod tests {
             b.add(i, i, *v);
         }
         b
+    }
+
+    /// Every check refuses a pair it cannot vouch for, whatever path produced it.
+    #[test]
+    fn each_check_refuses_what_it_must() {
+        let n = 30;
+        let k = diagonal(&(0..n).map(|i| (i + 1) as f64).collect::<Vec<_>>());
+        let m = diagonal(&vec![1.0; n]);
+        let s = Scaled::new(&k, &m).unwrap();
+        // exact pairs in scaled variables: φ̃ = D⁻¹ eᵢ = √(i + 1) eᵢ
+        let exact = |cols: usize| Mat::<f64>::from_fn(n, cols, |r, c| if r == c { ((r + 1) as f64).sqrt() } else { 0.0 });
+        let lam: Vec<f64> = (1..=8).map(|i| i as f64).collect();
+        assert!(verify(&s, &lam, &exact(8), 6, 6).is_ok());
+        assert!(sturm(&s, &lam, &exact(8), &[6, 7], 6).is_ok());
+        // a wrong eigenvalue: backward error
+        let mut wrong = lam.clone();
+        wrong[2] = 3.001;
+        assert!(matches!(verify(&s, &wrong, &exact(8), 6, 6), Err(EigenError::Residual { mode: 3, .. })));
+        // a slightly wrong one (3e-11 relative) is within the tolerances, and its error bound
+        // covers the true error without overstating it much
+        wrong[2] = 3.0 * (1.0 + 3e-11);
+        let (_, bound, _) = verify(&s, &wrong, &exact(8), 6, 6).unwrap();
+        let truth = (wrong[2] - 3.0) / 3.0;
+        // (to the rounding of the bound's own evaluation, ε relative to λ)
+        assert!(bound[2] >= truth - 1e-15 && bound[2] < 1.01 * truth, "bound {} for an error {truth}", bound[2]);
+        // one 1e-4 off: refused
+        wrong[2] = 3.0 * (1.0 + 1e-4);
+        assert!(matches!(verify(&s, &wrong, &exact(8), 6, 6), Err(EigenError::Residual { mode: 3, .. }) | Err(EigenError::ErrorBound { mode: 3, .. })));
+        // a skipped eigenvalue (3 missing): the Sturm count
+        let skipped: Vec<f64> = [1.0, 2.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0].to_vec();
+        let phi_skipped = Mat::<f64>::from_fn(n, 8, |r, c| {
+            let idx = if c < 2 { c } else { c + 1 };
+            if r == idx { ((r + 1) as f64).sqrt() } else { 0.0 }
+        });
+        assert!(verify(&s, &skipped, &phi_skipped, 6, 6).is_ok(), "each pair is exact");
+        assert!(matches!(sturm(&s, &skipped, &phi_skipped, &[6, 7], 6), Err(EigenError::Sturm { .. })));
+        // two copies of one mode: not M-orthonormal
+        let twice = Mat::<f64>::from_fn(n, 8, |r, c| if r == c.min(6).max(if c == 7 { 6 } else { c }) { ((r + 1) as f64).sqrt() } else { 0.0 });
+        let twice_lam: Vec<f64> = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 7.0].to_vec();
+        assert!(matches!(verify(&s, &twice_lam, &twice, 8, 8), Err(EigenError::NotOrthonormal { .. })));
+    }
+
+    #[test]
+    fn the_trust_test_refuses_element_growth() {
+        // [[δ, 1], [1, δ]] without pivoting: d₂ = δ − 1/δ, growth ~ 1/δ²: the negative-pivot
+        // count (here right, 1) must not be used
+        let mut a = Band::zeros(2, 1);
+        for (i, j, v) in [(0, 0, 1e-11), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 1e-11)] {
+            a.add(i, j, v);
+        }
+        let mut f = BandLu::new(2, 1);
+        f.factor(&a).unwrap();
+        let e = [1.0, 0.0];
+        let r = inertia_check(&f, 1, 0.0, &[(1.0, &e)]).unwrap_err();
+        assert!(r.growth > 1e20, "{r:?}");
+        // a well-conditioned indefinite matrix (diag(2, −1)): trusted
+        let mut b = Band::zeros(2, 1);
+        b.add(0, 0, 2.0);
+        b.add(1, 1, -1.0);
+        f.factor(&b).unwrap();
+        assert!(inertia_check(&f, 1, 0.0, &[(1.0, &e)]).is_ok());
     }
 
     #[test]
