@@ -222,13 +222,14 @@ fn more_modes_than_dofs_is_an_error_not_filler_rows() {
 #[test]
 fn a_mesh_too_fine_for_double_precision_is_refused_with_the_reason() {
     // 2000 elements of the stiff-ratio strip: the low eigenvalues of the assembled matrices
-    // move by more than 1 % under one-ulp changes of their entries (ε N⁴ growth): Lanczos
-    // names that, and the dense path is refused for its size
+    // can move by about 1 % under one-ulp changes of their entries (ε N⁴ growth), and no
+    // floating-point residual can certify them to 1e-4: Lanczos names that, and the dense
+    // path is refused for its size
     let (blade, model) = strip("strip_stiff.toml", 2000);
     let k = model.stiffness(&steady_rotation(&blade.rotor, 0.0));
     match undamped_basis_with(&k, &model.mass, 14, Method::Lanczos) {
         Err(EigenError::IllConditioned { value, .. }) => assert!(value > 1e-2),
-        Err(EigenError::ErrorBound { .. }) => {}
+        Err(EigenError::ErrorBound { value, .. }) => assert!(value > 1e-4),
         other => panic!("expected a refusal, got {:?}", other.map(|b| b.lam)),
     }
     match undamped_basis_with(&k, &model.mass, 14, Method::Dense) {

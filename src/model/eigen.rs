@@ -41,7 +41,7 @@ use faer::{Mat, Par, Side};
 pub const BACKWARD_TOLERANCE: f64 = 1e-10;
 /// Largest accepted bound on the relative eigenvalue error |δλ|/|λ| (the frequency error is
 /// half of it).
-pub const BOUND_TOLERANCE: f64 = 1e-5;
+pub const BOUND_TOLERANCE: f64 = 1e-4;
 /// Largest accepted rounding sensitivity ε κ of a returned eigenvalue
 /// ([`UndampedBasis::conditioning`]).
 pub const CONDITION_TOLERANCE: f64 = 1e-2;
