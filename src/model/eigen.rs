@@ -252,7 +252,8 @@ pub fn undamped_basis_with(k: &Band, m: &Band, count: usize, method: Method) -> 
             Ok(b) => return Ok(b),
             // the conditioning is a property of the matrices: the dense path would fail it too
             Err(e) if method == Method::Lanczos || matches!(e, EigenError::IllConditioned { .. }) => return Err(e),
-            Err(e) => declined = e.to_string(),
+            Err(e @ EigenError::Lanczos(_)) => declined = e.to_string(),
+            Err(e) => declined = format!("the band Lanczos solver could not vouch: {e}"),
         }
     }
     if !dense_fits {
