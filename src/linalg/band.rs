@@ -218,6 +218,57 @@ impl BandLu {
             0.0
         }
     }
+    /// Element growth of the factorisation: max over rows of (|L| |D| |Lᵀ|)ᵢᵢ = Σₖ lᵢₖ² |dₖ|
+    /// relative to the largest |diagonal entry| of the factorised matrix. For a symmetric
+    /// matrix the computed L D Lᵀ is the exact factorisation of A + E with
+    /// |E| ≤ γ_{kd+1} |L| |D| |Lᵀ| (Higham, *Accuracy and Stability*, §10.4), and every entry of
+    /// |L| |D| |Lᵀ| is bounded by the geometric mean of two of these diagonal values, so
+    /// ‖E‖_max ≤ γ_{kd+1} · growth · max|Aᵢᵢ|. It is 1 for a positive definite matrix with
+    /// unit diagonal and becomes large only where a small pivot was divided by.
+    pub fn growth(&self) -> f64 {
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let d = &self.lu.data;
+        let mut big: f64 = 0.0;
+        for i in 0..n {
+            let mut s = d[i * w + kd].abs();
+            for k in i.saturating_sub(kd)..i {
+                let l = d[i * w + (k + kd - i)];
+                s += l * l * d[k * w + kd].abs();
+            }
+            big = big.max(s);
+        }
+        if self.scale > 0.0 {
+            big / self.scale
+        } else {
+            f64::INFINITY
+        }
+    }
+    /// xᵀ |L| |D| |Lᵀ| x for |x| (Σₖ |dₖ| (Σᵢ |lᵢₖ| |xᵢ|)², lₖₖ = 1): with the componentwise
+    /// backward error |E| ≤ γ_{kd+1} |L| |D| |Lᵀ| of the factorisation, γ_{kd+1} times this
+    /// bounds |xᵀ E x|.
+    pub fn abs_quadratic(&self, x: &[f64]) -> f64 {
+        let (n, kd) = (self.lu.n, self.lu.kd);
+        let w = 2 * kd + 1;
+        let d = &self.lu.data;
+        let mut y: Vec<f64> = x.iter().map(|v| v.abs()).collect();
+        // y = |L|ᵀ |x|: yₖ = |xₖ| + Σ_{i>k} |lᵢₖ| |xᵢ|
+        for i in 0..n {
+            for k in i.saturating_sub(kd)..i {
+                y[k] += d[i * w + (k + kd - i)].abs() * x[i].abs();
+            }
+        }
+        (0..n).map(|k| d[k * w + kd].abs() * y[k] * y[k]).sum()
+    }
+    /// The pivots dₖ (the D of L D Lᵀ).
+    pub fn pivots(&self) -> Vec<f64> {
+        let w = 2 * self.lu.kd + 1;
+        (0..self.lu.n).map(|k| self.lu.data[k * w + self.lu.kd]).collect()
+    }
+    /// Largest |diagonal entry| of the factorised matrix.
+    pub fn diagonal_scale(&self) -> f64 {
+        self.scale
+    }
     /// Number of negative pivots. For a symmetric matrix this LU is LDLᵀ with D the pivots,
     /// so by Sylvester's law of inertia this is the number of negative eigenvalues.
     pub fn negative_pivots(&self) -> usize {
