@@ -1,7 +1,8 @@
 //! Prints the cost of one Campbell point (10 modes) and of one internal time step against the
 //! element count, with the fitted growth exponents (used by packaging/bench); then the cost of
 //! a Campbell point on fine meshes (20 … 2000 elements) with its growth exponent, or the
-//! reason a mesh is refused.
+//! reason a mesh is refused; and the setup of the FMU's modal form (20 modes) against the
+//! element count.
 
 use ffr_blade::sim::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
 use ffr_blade::analysis::modal::modes_at;
@@ -80,5 +81,32 @@ fn main() {
     }
     if xs.len() >= 2 {
         println!("fitted growth exponent (answered meshes): campbell point {:.2}", fit(&xs, &ys));
+    }
+    println!();
+    println!("elements  FMU setup, modal form with 20 modes: model, basis, projections, output maps (ms)");
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for n in [20usize, 80, 160, 320, 1280, 2000] {
+        blade.discretisation = Discretisation::Uniform(n);
+        let opts = DynamicsOptions { rho_inf: 0.8, h_max: 1e-3, form: Form::Modal { modes: 20, reference_speed: speed }, initial: InitialState::Steady, model: ModelOptions::default() };
+        let reps = if n >= 1280 { 1 } else { 3 };
+        let mut refused = None;
+        let c = median((0..reps).map(|_| {
+            let t = Instant::now();
+            if let Err(e) = std::hint::black_box(Simulator::new(&blade, opts)) {
+                refused = Some(e.to_string());
+            }
+            t.elapsed().as_secs_f64() * 1e3
+        }).collect());
+        match refused {
+            None => {
+                println!("{n:8}  {c:10.2}");
+                xs.push(n as f64);
+                ys.push(c);
+            }
+            Some(e) => println!("{n:8}  {c:10.2}  refused: {e}"),
+        }
+    }
+    if xs.len() >= 2 {
+        println!("fitted growth exponent (answered meshes): FMU setup {:.2}", fit(&xs, &ys));
     }
 }

@@ -120,3 +120,21 @@ fn repeated_frequencies_are_not_skipped() {
         assert!((md.natural_hz - expect).abs() < 1e-5 * expect, "mode {i}: {} vs {}", md.natural_hz, expect);
     }
 }
+
+/// Modal damping D = MΦ diag(2ζω)ΦᵀM makes Φᵀ D Φ = diag(2ζωᵢ): at rest every mode has the
+/// damping ratio ζ exactly (closed form), on the dense path (small model, all modes carry
+/// damping) as on the reduced basis.
+#[test]
+fn modal_damping_gives_every_non_rotating_mode_its_ratio() {
+    use ffr_blade::model::{Damping, Discretisation};
+    let mut blade = ffr_blade::io::default_blade();
+    blade.damping = Damping::Modal { ratio: 0.02 };
+    for elements in [10usize, 24] {
+        blade.discretisation = Discretisation::Uniform(elements);
+        let model = FfrModel::new(&blade, ModelOptions::default());
+        let modes = modes_with_basis(&model, &steady_rotation(&blade.rotor, 0.0), 8, default_basis(&model, 8)).unwrap();
+        for m in &modes {
+            assert!((m.damping_ratio - 0.02).abs() < 1e-6, "{elements} elements: {} Hz has damping ratio {}", m.natural_hz, m.damping_ratio);
+        }
+    }
+}

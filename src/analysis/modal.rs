@@ -25,6 +25,8 @@ pub enum ModalError {
     Empty,
     #[error("{wanted} modes asked for, but the model has only {available} degrees of freedom (at most {available} modes)")]
     TooManyModes { wanted: usize, available: usize },
+    #[error("{0}")]
+    Damping(String),
     #[error("at rotor speed {speed:.4} rad/s ({rpm:.2} rpm): {source}", rpm = speed * 30.0 / std::f64::consts::PI)]
     Basis { speed: f64, source: EigenError },
 }
@@ -170,6 +172,9 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
     if count > n {
         return Err(ModalError::TooManyModes { wanted: count, available: n });
     }
+    if let Damping::Unavailable(why) = &model.inv.damping {
+        return Err(ModalError::Damping(why.clone()));
+    }
     let nb = basis.clamp(1, n);
     let k = model.stiffness(motion);
     let mut ks = k.clone();
@@ -195,6 +200,7 @@ pub fn modes_with_basis(model: &FfrModel, motion: &HubMotion, count: usize, basi
         Damping::None => {}
         Damping::Matrix(d) => c += d.to_dense(),
         Damping::LowRank(d) => c += d.to_dense(),
+        Damping::Unavailable(_) => {}
     }
     let pb = phi.subcols(0, nb);
     let chat = pb.transpose() * &c * pb;
@@ -250,6 +256,7 @@ fn banded_coupling(model: &FfrModel, g: &Band, lam: &[f64], phi: &Mat<f64>, k_fa
                 ctphi[k] += dphi[(k / nb, k % nb)];
             }
         }
+        Damping::Unavailable(_) => {}
     }
     let view = |v: &[f64]| faer::MatRef::from_row_major_slice(v, n, nb).to_owned();
     let c_phi = view(&cphi);

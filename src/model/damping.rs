@@ -1,17 +1,25 @@
 //! The damping matrix of the flexible DOFs from the blade's damping model.
 //!
 //! - Stiffness-proportional: D = β K_s (banded like K_s).
-//! - Modal: D = M Φ diag(2ζωᵢ) Φᵀ M from the non-rotating modes (K_s, M), so that every
-//!   non-rotating mode gets the damping ratio ζ. D is full, so it is kept factored as
-//!   U diag(c) Uᵀ with U = MΦ ([`LowRank`]).
+//! - Modal: D = M Φ diag(2ζωᵢ) Φᵀ M from the non-rotating modes (K_s, M), so that each of
+//!   them gets the damping ratio ζ. D is full, so it is kept factored as U diag(c) Uᵀ with
+//!   U = MΦ ([`LowRank`], n × r). Φ are the lowest r = min(n/3, [`MODAL_DAMPING_MODES`])
+//!   modes, the ones a mesh resolves, from the checked solver
+//!   (`linalg::eigen::undamped_basis`); the upper part of the FE spectrum carries no
+//!   structural damping (the integrator's numerical damping, ρ∞ < 1, acts there), and no
+//!   n × n array is needed. Where the modes cannot be vouched for, the damping is
+//!   [`Damping::Unavailable`] and every analysis and simulation refuses with the reason.
 //!
 //! A zero coefficient is no damping: the modal analysis then takes the conservative path
 //! (and its smaller basis).
 
 use super::blade::Damping as DampingModel;
 use super::invariants::Damping;
-use crate::linalg::eigen::symmetric_eigen;
+use crate::linalg::eigen::undamped_basis;
 use crate::linalg::{Band, LowRank};
+
+/// Most modes that carry the modal damping.
+pub const MODAL_DAMPING_MODES: usize = 100;
 
 /// The damping of the model with structural stiffness `k_s` and mass `mass`.
 pub fn damping(model: &DampingModel, k_s: &Band, mass: &Band) -> Damping<Band> {
@@ -22,21 +30,27 @@ pub fn damping(model: &DampingModel, k_s: &Band, mass: &Band) -> Damping<Band> {
             d.scale(beta);
             Damping::Matrix(d)
         }
-        DampingModel::Modal { ratio } => Damping::LowRank(modal_damping(k_s, mass, ratio)),
+        DampingModel::Modal { ratio } => match modal_damping(k_s, mass, ratio) {
+            Ok(d) => Damping::LowRank(d),
+            Err(e) => Damping::Unavailable(format!("modal damping: the non-rotating modes could not be found: {e}")),
+        },
     }
 }
 
-/// D = (MΦ) diag(2ζωᵢ) (MΦ)ᵀ from the modes of (K_s, M); no damping if they cannot be found.
-fn modal_damping(k_s: &Band, mass: &Band, ratio: f64) -> LowRank {
+/// D = (MΦ) diag(2ζωᵢ) (MΦ)ᵀ from the modes of (K_s, M).
+fn modal_damping(k_s: &Band, mass: &Band, ratio: f64) -> Result<LowRank, String> {
     let n = k_s.n();
-    let m = mass.to_dense();
-    match symmetric_eigen(&k_s.to_dense(), &m) {
-        Ok((lam, phi)) => {
-            let mphi = &m * &phi;
-            let u: Vec<f64> = (0..n * n).map(|k| mphi[(k % n, k / n)]).collect();
-            let c: Vec<f64> = lam.iter().map(|l| 2.0 * ratio * l.max(0.0).sqrt()).collect();
-            LowRank::new(n, u, c)
+    let count = (n / 3).clamp(1, MODAL_DAMPING_MODES);
+    let basis = undamped_basis(k_s, mass, count).map_err(|e| e.to_string())?;
+    let r = basis.lam.len();
+    let mut u = vec![0.0; n * r];
+    let mut col = vec![0.0; n];
+    for j in 0..r {
+        for (i, x) in col.iter_mut().enumerate() {
+            *x = basis.phi[(i, j)];
         }
-        Err(_) => LowRank::new(n, Vec::new(), Vec::new()),
+        mass.mul_vec(&col, &mut u[j * n..(j + 1) * n]);
     }
+    let c: Vec<f64> = basis.lam.iter().map(|l| 2.0 * ratio * l.max(0.0).sqrt()).collect();
+    Ok(LowRank::new(n, u, c))
 }

@@ -26,6 +26,9 @@ pub enum Damping<M> {
     /// Modal damping of the nodal model, U diag(c) Uᵀ: full, not banded, so it is kept
     /// factored and applied by the analyses through its own products.
     LowRank(LowRank),
+    /// The damping model asked for could not be formed (the reason): every analysis and
+    /// simulation of the model refuses rather than run undamped.
+    Unavailable(String),
 }
 
 impl<M> Damping<M> {

@@ -45,6 +45,8 @@ pub enum DynamicsError {
     Step(f64),
     #[error("the modal form needs between 1 and {max} modes, got {got}")]
     Modes { got: usize, max: usize },
+    #[error("{0}")]
+    Damping(String),
     #[error("modal damping in the nodal form is not supported: use the modal form or stiffness-proportional damping")]
     ModalDampingNodal,
     #[error("communication step must be positive and finite, got {0} s")]

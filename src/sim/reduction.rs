@@ -60,6 +60,7 @@ impl Reduction {
             |v| project_rows(v, n, &phi, modes),
             |d| match d {
                 Damping::None => Damping::None,
+                Damping::Unavailable(why) => Damping::Unavailable(why.clone()),
                 Damping::Matrix(b) => Damping::Matrix(project_band(b, &phi, n, modes)),
                 Damping::LowRank(l) => {
                     let p = l.project(phi_m);

@@ -78,6 +78,9 @@ impl Simulator {
             return Err(DynamicsError::Step(options.h_max));
         }
         let model = FfrModel::new(blade, options.model);
+        if let Damping::Unavailable(why) = &model.inv.damping {
+            return Err(DynamicsError::Damping(why.clone()));
+        }
         let aero = AeroModel::new(&model, &blade.aero);
         let n = model.n;
         let ns = aero.station_count();
