@@ -94,7 +94,7 @@ fn a_flap_force_ahead_of_the_axis_twists_the_blade_only_with_the_complemented_pr
     let blade = uniform_blade(&u);
     let (p, d) = (100.0, 0.08);
     for (proj, expected) in [(Projection::Complemented, p * d * u.length / u.gj), (Projection::Translational, 0.0)] {
-        let model = FfrModel::new(&blade, ModelOptions { projection: proj, geometric_stiffness: true });
+        let model = FfrModel::new(&blade, ModelOptions { projection: proj, geometric_stiffness: GeometricStiffness::Full });
         let qe = model.point_load(u.length, [d, 0.0], Vector3::new(0.0, 0.0, p), Vector3::zeros());
         let q = steady_deflection(&model, &HubMotion::default(), Some(&qe)).unwrap();
         let (_, r) = model.node_motion(&q, model.mesh.nodes.len() - 1);

@@ -99,7 +99,7 @@ fn thin_blade() -> Blade {
 /// Frequency of the tip response after an impulse that excites the first mode of `kind`:
 /// the impulse gives the initial velocity M⁻¹ (M φ) = φ.
 fn free_vibration(blade: &Blade, proj: Projection, speed: f64, kind: ModeKind) -> (f64, f64) {
-    let options = DynamicsOptions { rho_inf: 1.0, h_max: 2e-4, form: Form::Nodal, initial: InitialState::Steady, model: ModelOptions { projection: proj, geometric_stiffness: true } };
+    let options = DynamicsOptions { rho_inf: 1.0, h_max: 2e-4, form: Form::Nodal, initial: InitialState::Steady, model: ModelOptions { projection: proj, geometric_stiffness: GeometricStiffness::Full } };
     let mut sim = Simulator::new(blade, options).unwrap();
     let motion = steady_rotation(&blade.rotor, speed);
     let ns = sim.aero.station_count();
@@ -237,7 +237,7 @@ fn kane_motion(t: f64) -> HubMotion {
 
 fn spin_up(geometric: bool) -> Result<f64, DynamicsError> {
     let blade = kane_blade();
-    let options = DynamicsOptions { rho_inf: 0.8, h_max: 5e-3, form: Form::Nodal, initial: InitialState::Rest, model: ModelOptions { projection: Projection::Complemented, geometric_stiffness: geometric } };
+    let options = DynamicsOptions { rho_inf: 0.8, h_max: 5e-3, form: Form::Nodal, initial: InitialState::Rest, model: ModelOptions { projection: Projection::Complemented, geometric_stiffness: if geometric { GeometricStiffness::Full } else { GeometricStiffness::None } } };
     let mut sim = Simulator::new(&blade, options)?;
     let ns = sim.aero.station_count();
     let mut inputs = Inputs::new(ns, kane_motion(0.0));

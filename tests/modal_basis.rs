@@ -20,7 +20,7 @@ fn check(damped: bool) {
         blade.damping = Damping::None;
     }
     for proj in [Projection::Complemented, Projection::Translational] {
-        let model = FfrModel::new(&blade, ModelOptions { projection: proj, geometric_stiffness: true });
+        let model = FfrModel::new(&blade, ModelOptions { projection: proj, geometric_stiffness: GeometricStiffness::Full });
         for speed in [0.0, 0.6 * blade.rotor.nominal_speed, 1.2 * blade.rotor.nominal_speed] {
             let motion = steady_rotation(&blade.rotor, speed);
             let count = 10;

@@ -52,7 +52,7 @@ fn complemented_projection_gives_the_propeller_moment_at_zero_and_nonzero_pitch(
 fn translational_projection_leaves_torsion_at_its_non_rotating_value() {
     for pitch in [0.0, 20.0] {
         let (b, u) = blade(pitch);
-        let model = FfrModel::new(&b, ModelOptions { projection: Projection::Translational, geometric_stiffness: true });
+        let model = FfrModel::new(&b, ModelOptions { projection: Projection::Translational, geometric_stiffness: GeometricStiffness::Full });
         let w0 = closed_form(&u, 1, 0.0, pitch);
         for frac in [0.5, 1.0] {
             let speed = frac * w0;

@@ -49,7 +49,7 @@ fn wright_table_fails_without_geometric_stiffness() {
     // The same deck without the centrifugal preload stiffness stays at the non-rotating
     // values: the Wright test above can fail.
     let blade = ffr_blade::io::load_blade(&fixture("bmodes/03_rotating_uniform_blade/rotating_blade.bmi")).unwrap();
-    let model = FfrModel::new(&blade, ModelOptions { projection: Projection::Complemented, geometric_stiffness: false });
+    let model = FfrModel::new(&blade, ModelOptions { projection: Projection::Complemented, geometric_stiffness: GeometricStiffness::None });
     let flap = omegas(&model, &blade.rotor, 6.0, ModeKind::Flap, 1);
     assert!(rel(flap[0], 7.360) > 0.3, "flap 1 without stiffening: {}", flap[0]);
 }

@@ -6,7 +6,7 @@ pub mod simulate;
 use crate::io::blade_or_default;
 use crate::analysis::campbell::{campbell, label_modes, Campbell};
 use crate::analysis::modal::modes_at;
-use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, ModelOptions, Projection};
+use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, GeometricStiffness, ModelOptions, Projection};
 use clap::{Args, Parser, Subcommand};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -32,6 +32,10 @@ struct ModelArgs {
     /// Number of modes.
     #[arg(long, default_value_t = 10)]
     modes: usize,
+    /// Steady stress resultants in the geometric stiffness: full (N, shear forces, bending
+    /// moments and torque) or axial (the axial force only, for comparison).
+    #[arg(long, default_value = "full")]
+    geometric_stiffness: GeometricStiffness,
 }
 
 #[derive(Subcommand)]
@@ -84,6 +88,9 @@ enum Command {
         modes: Option<usize>,
         #[arg(long, default_value = "complemented", value_parser = parse_projection)]
         inertial_loads: Projection,
+        /// Steady stress resultants in the geometric stiffness: full or axial.
+        #[arg(long, default_value = "full")]
+        geometric_stiffness: GeometricStiffness,
         /// Lift per length at the tip for the steady and gust scenarios (N/m).
         #[arg(long, default_value_t = 2500.0)]
         lift: f64,
@@ -151,8 +158,8 @@ fn load(args: &ModelArgs) -> Result<Blade, String> {
     Ok(blade)
 }
 
-fn model(blade: &Blade, projection: Projection) -> FfrModel {
-    FfrModel::new(blade, ModelOptions { projection, geometric_stiffness: true })
+fn model(blade: &Blade, projection: Projection, geometric_stiffness: GeometricStiffness) -> FfrModel {
+    FfrModel::new(blade, ModelOptions { projection, geometric_stiffness })
 }
 
 /// The CSV of one or more Campbell diagrams (one row per speed and line).
@@ -229,7 +236,7 @@ fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_pa
     };
     let mut results = Vec::new();
     for p in &projections {
-        let fm = model(&blade, *p);
+        let fm = model(&blade, *p, m.geometric_stiffness);
         let c = campbell(&fm, &blade.rotor, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
         results.push((*p, c));
     }
@@ -251,7 +258,7 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
         Some(r) => return Err(format!("--rpm {r}: must be a non-negative number")),
         None => blade.rotor.nominal_speed,
     };
-    let fm = model(&blade, m.inertial_loads);
+    let fm = model(&blade, m.inertial_loads, m.geometric_stiffness);
     let modes = modes_at(&fm, &steady_rotation(&blade.rotor, speed), m.modes).map_err(|e| e.to_string())?;
     let labels = label_modes(&modes);
     println!("{}", blade.name);
@@ -269,7 +276,7 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
 
 fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
     let blade = blade_or_default(path.map(|p| p.as_path())).map_err(|e| e.to_string())?;
-    let fm = model(&blade, Projection::Complemented);
+    let fm = model(&blade, Projection::Complemented, GeometricStiffness::Full);
     println!("{}: valid", blade.name);
     println!("  length {:.4} m along the axis, {} stations, {} point masses", fm.mesh.length, blade.stations.len(), blade.point_masses.len());
     println!("  mass {:.4} kg, first moment about the root {:.4} kg·m", fm.total_mass, fm.first_moment.x);
@@ -330,8 +337,8 @@ pub fn run() -> ExitCode {
                 println!("{} (GUID {guid})", out.display());
             })
         }
-        Command::Simulate { blade, scenario, duration, dt, h_max, rho_inf, modes, inertial_loads, lift, csv, plot } => {
-            let settings = simulate::Settings { scenario: *scenario, duration: *duration, dt: *dt, h_max: *h_max, rho_inf: *rho_inf, modes: *modes, projection: *inertial_loads, lift_tip: *lift };
+        Command::Simulate { blade, scenario, duration, dt, h_max, rho_inf, modes, inertial_loads, geometric_stiffness, lift, csv, plot } => {
+            let settings = simulate::Settings { scenario: *scenario, duration: *duration, dt: *dt, h_max: *h_max, rho_inf: *rho_inf, modes: *modes, projection: *inertial_loads, geometric_stiffness: *geometric_stiffness, lift_tip: *lift };
             run_simulate(blade.as_ref(), &settings, csv.as_ref(), plot.as_ref())
         }
     };

@@ -94,7 +94,13 @@ pub fn campbell_svg(path: &Path, title: &str, sets: &[Curves], nominal: f64) -> 
                     .map_err(|x| e(x.to_string()))?;
                 if let (Some(&(x, y)), Some(lp)) = (pts.last(), line.points.last()) {
                     chart
-                        .draw_series(std::iter::once(Text::new(lp.label.clone(), (x - 0.09 * (x1 - x0), y + 0.012 * fmax), ("sans-serif", 13).into_font().color(&color(lp.kind)))))
+                        // the line's name (its character at the first speed); where coupling has
+                        // changed its character by the last speed, that is named too
+                        .draw_series(std::iter::once(Text::new(
+                            if lp.kind == line.kind { line.label.clone() } else { format!("{} ({} at the end)", line.label, lp.kind.name()) },
+                            (x - 0.09 * (x1 - x0), y + 0.012 * fmax),
+                            ("sans-serif", 13).into_font().color(&color(lp.kind)),
+                        )))
                         .map_err(|x| e(x.to_string()))?;
                 }
             }

@@ -7,7 +7,7 @@
 //!   (1987) up to nominal over 60 % of the duration, no aerodynamic load.
 
 use crate::sim::{DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
-use crate::model::{steady_rotation, Blade, HubMotion, ModelOptions, Projection};
+use crate::model::{steady_rotation, Blade, GeometricStiffness, HubMotion, ModelOptions, Projection};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -36,6 +36,7 @@ pub struct Settings {
     pub rho_inf: f64,
     pub modes: Option<usize>,
     pub projection: Projection,
+    pub geometric_stiffness: GeometricStiffness,
     pub lift_tip: f64,
 }
 
@@ -70,7 +71,7 @@ pub fn run(blade: &Blade, s: &Settings, mut progress: impl FnMut(f64)) -> Result
         None => Form::Nodal,
     };
     let initial = if s.scenario == Scenario::SpinUp { InitialState::Rest } else { InitialState::Steady };
-    let opts = DynamicsOptions { rho_inf: s.rho_inf, h_max: s.h_max, form, initial, model: ModelOptions { projection: s.projection, geometric_stiffness: true } };
+    let opts = DynamicsOptions { rho_inf: s.rho_inf, h_max: s.h_max, form, initial, model: ModelOptions { projection: s.projection, geometric_stiffness: s.geometric_stiffness } };
     let mut sim = Simulator::new(blade, opts).map_err(|e| e.to_string())?;
     let ns = sim.aero.station_count();
     let length = sim.model.mesh.length;

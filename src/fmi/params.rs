@@ -2,7 +2,7 @@
 //! for restored state bytes alike) and the simulation options they make.
 
 use super::variables::Param;
-use crate::model::{ModelOptions, Projection};
+use crate::model::{GeometricStiffness, ModelOptions, Projection};
 use crate::sim::{DynamicsOptions, Form, InitialState};
 
 /// A parameter value as the FMI accessors carry it.
@@ -120,7 +120,7 @@ impl Params {
             h_max: self.h_max,
             form: if self.modal { Form::Modal { modes: self.modes, reference_speed: nominal_speed } } else { Form::Nodal },
             initial: self.initial,
-            model: ModelOptions { projection: self.projection, geometric_stiffness: true },
+            model: ModelOptions { projection: self.projection, geometric_stiffness: GeometricStiffness::Full },
         }
     }
 }

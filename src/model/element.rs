@@ -158,6 +158,59 @@ pub fn geometric_local(l: f64, n_k: &[(f64, f64); 4]) -> Mat12 {
     k
 }
 
+/// Rows of the operator the steady-stress geometric stiffness acts on at s:
+/// g = (v′, w′, φ′, v″, w″, φ) (6×12).
+fn stress_rows(s: f64, l: f64) -> Mat6x12 {
+    let sl = slopes_local(s, l);
+    let b = strain_local(s, l);
+    let sh = shape_local(s, l);
+    let mut g = Mat6x12::zeros();
+    g.fixed_view_mut::<3, 12>(0, 0).copy_from(&sl);
+    g.row_mut(3).copy_from(&b.row(3));
+    g.row_mut(4).copy_from(&b.row(2));
+    g.row_mut(5).copy_from(&sh.row(3));
+    g
+}
+
+/// Steady stress resultants at a section, element frame: force (N, V₂, V₃) and moment
+/// (M₁, M₂, M₃) the outboard part exerts on the inboard part, about the reference-axis point.
+pub type Resultants = [f64; 6];
+
+/// Geometric stiffness of the whole steady stress state, sampled at the Gauss points (with
+/// k_A² there): the second variation of ∫ (F·Γ⁽²⁾ + M·K⁽²⁾) dx with the second-order parts of
+/// the beam strains under small rotations θ = (φ, −w′, v′) (docs/theory.md §6.1),
+///
+///   Γ⁽²⁾ = (½(v′² + w′²), ½ φ w′, −½ φ v′),   K⁽²⁾ = −½ θ × θ′,
+///
+/// plus the tension–torsion term ½ N k_A² φ′². With only N this is [`geometric_local`].
+pub fn geometric_full_local(l: f64, res: &[Resultants; 4], ka2: &[f64; 4]) -> Mat12 {
+    let mut k = Mat12::zeros();
+    for (((s, w), r), ka) in GAUSS.iter().zip(res).zip(ka2) {
+        let [n, v2, v3, m1, m2, m3] = *r;
+        // indices of g: 0 v′, 1 w′, 2 φ′, 3 v″, 4 w″, 5 φ
+        let mut d = SMatrix::<f64, 6, 6>::zeros();
+        d[(0, 0)] = n;
+        d[(1, 1)] = n;
+        d[(2, 2)] = n * ka;
+        let mut pair = |i: usize, j: usize, v: f64| {
+            d[(i, j)] += v;
+            d[(j, i)] += v;
+        };
+        pair(5, 1, 0.5 * v2); // ½ V₂ φ w′
+        pair(5, 0, -0.5 * v3); // −½ V₃ φ v′
+        pair(0, 4, -0.5 * m1); // −½ M₁ (v′ w″ − w′ v″)
+        pair(1, 3, 0.5 * m1);
+        pair(0, 2, -0.5 * m2); // −½ M₂ (v′ φ′ − φ v″)
+        pair(5, 3, 0.5 * m2);
+        pair(1, 2, -0.5 * m3); // −½ M₃ (w′ φ′ − φ w″)
+        pair(5, 4, 0.5 * m3);
+        let g = stress_rows(*s, l);
+        // ½ gᵀ D g with the pairs entered once each side: the quadratic form is gᵀ D g / 2
+        k += (w * l) * g.transpose() * d * g;
+    }
+    k
+}
+
 /// Transforms a local 6×12 shape matrix to the root frame: rows rotated by R, node DOF
 /// blocks mapped from global to local by Rᵀ.
 pub fn shape_global(local: &Mat6x12, r: &Matrix3<f64>) -> Mat6x12 {

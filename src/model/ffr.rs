@@ -29,19 +29,48 @@ use nalgebra::{Matrix3, Vector3};
 /// Half bandwidth of every matrix: two nodes of six DOFs.
 pub const KD: usize = 11;
 
+/// Which steady stress resultants enter the geometric (initial-stress) stiffness.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GeometricStiffness {
+    /// None: no centrifugal stiffening (for comparison only).
+    None,
+    /// The axial force N only (and K_θ of the offset mass particles).
+    Axial,
+    /// All six steady resultants N, V₂, V₃, M₁, M₂, M₃ (and K_θ).
+    #[default]
+    Full,
+}
+
+impl std::str::FromStr for GeometricStiffness {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "full" => Ok(GeometricStiffness::Full),
+            "axial" => Ok(GeometricStiffness::Axial),
+            "none" => Ok(GeometricStiffness::None),
+            o => Err(format!("unknown geometric stiffness `{o}` (expected full, axial or none)")),
+        }
+    }
+}
+
+impl std::fmt::Display for GeometricStiffness {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            GeometricStiffness::None => "none",
+            GeometricStiffness::Axial => "axial",
+            GeometricStiffness::Full => "full",
+        })
+    }
+}
+
 /// Options fixed when the model is built.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct ModelOptions {
     /// Projection of the inertial loads (and of the offset geometric stiffness).
     pub projection: Projection,
-    /// Include the geometric stiffness of the preload (centrifugal stiffening, K_θ).
-    pub geometric_stiffness: bool,
-}
-
-impl Default for ModelOptions {
-    fn default() -> Self {
-        ModelOptions { projection: Projection::Complemented, geometric_stiffness: true }
-    }
+    /// The steady stress resultants in the geometric stiffness of the preload (centrifugal
+    /// stiffening, K_θ).
+    pub geometric_stiffness: GeometricStiffness,
 }
 
 /// One mass sample: a Gauss point of an element (weights w·l) or a concentrated mass.
@@ -128,8 +157,8 @@ impl FfrModel {
         model.collect_samples(blade);
         model.assemble_inertia(proj);
         model.assemble_stiffness();
-        if options.geometric_stiffness {
-            model.assemble_geometric(proj);
+        if options.geometric_stiffness != GeometricStiffness::None {
+            model.assemble_geometric(proj, options.geometric_stiffness == GeometricStiffness::Full);
         }
         model.inv.damping = super::damping::damping(&blade.damping, &model.inv.k_s, &model.inv.mass);
         model
@@ -142,14 +171,7 @@ impl FfrModel {
         for (e, el) in mesh.elements.iter().enumerate() {
             for (sig, w) in GAUSS {
                 let s = el.arc(sig);
-                let sec = mesh.section_at(s);
-                let f = el.frame(sec.twist);
-                let (e2, e3) = (f.column(1).into_owned(), f.column(2).into_owned());
-                let c = sec.cg[0] * e2 + sec.cg[1] * e3;
-                let j = sec.m_xixi * e2 * e2.transpose()
-                    + sec.m_etaeta * e3 * e3.transpose()
-                    + sec.m_xieta * (e2 * e3.transpose() + e3 * e2.transpose());
-                let mp = MassPoint { r: el.point(sig), m: sec.mass, c, j };
+                let mp = section_mass_point(mesh, el, sig);
                 let shape = element::shape_global(&element::shape_local(sig, el.length), &el.frame0);
                 samples.push(MassSample { element: e, s, weight: w * el.length, mp, shape, concentrated: false });
             }
@@ -279,78 +301,104 @@ impl FfrModel {
         }
     }
 
-    fn assemble_geometric(&mut self, proj: Projection) {
+    /// K_geo,k of the 12 basis fields: the geometric stiffness of the steady stress
+    /// resultants the field's body forces put on the blade (all six with `full`, the axial
+    /// force alone otherwise), plus K_θ of the offset mass particles.
+    fn assemble_geometric(&mut self, proj: Projection, full: bool) {
         let ne = self.mesh.elements.len();
         // Field-independent geometry, computed once for the 12 basis fields:
-        // - per element and axial-force sampling point σ_g, the mass points of the element's
+        // - per element and resultant sampling point σ_g, the mass points of the element's
         //   own part outboard of σ_g, [σ_g, 1], with their quadrature weights;
-        // - per element, the geometric stiffness of a unit axial force at each σ_g in the
-        //   root frame (the element matrix is linear in the four sampled forces);
+        // - per element, the geometric stiffness of each unit resultant component at each σ_g
+        //   in the root frame (the element matrix is linear in the sampled resultants);
         // - per element, its mass samples (for K_θ).
+        let components = if full { 6 } else { 1 };
         let mut outboard: Vec<[Vec<(f64, MassPoint)>; 4]> = Vec::with_capacity(ne);
-        let mut unit: Vec<[element::Mat12; 4]> = Vec::with_capacity(ne);
+        let mut unit: Vec<Vec<element::Mat12>> = Vec::with_capacity(ne);
         for el in &self.mesh.elements {
             outboard.push(GAUSS.map(|(sigma, _)| {
                 let l = el.length * (1.0 - sigma);
-                GAUSS
-                    .iter()
-                    .map(|(g, w)| {
-                        let sg = sigma + g * (1.0 - sigma);
-                        let sec = self.mesh.section_at(el.arc(sg));
-                        let fr = el.frame(sec.twist);
-                        let c = sec.cg[0] * fr.column(1) + sec.cg[1] * fr.column(2);
-                        (w * l, MassPoint { r: el.point(sg), m: sec.mass, c, j: Matrix3::zeros() })
-                    })
-                    .collect()
+                GAUSS.iter().map(|(g, w)| (w * l, section_mass_point(&self.mesh, el, sigma + g * (1.0 - sigma)))).collect()
             }));
             let tt: [f64; 4] = GAUSS.map(|(sig, _)| self.mesh.section_at(el.arc(sig)).tension_torsion);
-            unit.push(std::array::from_fn(|g| {
-                let nk: [(f64, f64); 4] = std::array::from_fn(|i| (if i == g { 1.0 } else { 0.0 }, tt[i]));
-                element::matrix_global(&element::geometric_local(el.length, &nk), &el.frame0)
-            }));
+            unit.push(
+                (0..4 * components)
+                    .map(|gc| {
+                        let (g, c) = (gc / components, gc % components);
+                        let res: [element::Resultants; 4] = std::array::from_fn(|i| {
+                            let mut r = [0.0; 6];
+                            if i == g {
+                                r[c] = 1.0;
+                            }
+                            r
+                        });
+                        element::matrix_global(&element::geometric_full_local(el.length, &res, &tt), &el.frame0)
+                    })
+                    .collect(),
+            );
         }
         let mut by_element: Vec<Vec<usize>> = vec![Vec::new(); ne];
         for (i, smp) in self.samples.iter().enumerate() {
             by_element[smp.element].push(i);
         }
+        // load of a mass point in the field: its force and its moment about the root origin
+        let load = |w: f64, mp: &MassPoint, f: &Field| -> (Vector3<f64>, Vector3<f64>) {
+            let force = w * mp.body_force(f);
+            (force, mp.r.cross(&force) + w * mp.body_moment(f))
+        };
         for k in 0..N_FIELD_BASIS {
             let f = Field::basis(k);
-            // body force of each element's distributed mass, and of the point masses
-            let mut per_el = vec![Vector3::zeros(); ne];
-            let mut pm_forces = Vec::new();
+            // load of each element's distributed mass, and of the point masses
+            let mut per_el = vec![(Vector3::zeros(), Vector3::zeros()); ne];
+            let mut pm_loads = Vec::new();
             for smp in &self.samples {
-                let bf = smp.weight * smp.mp.body_force(&f);
+                let l = load(smp.weight, &smp.mp, &f);
                 if smp.concentrated {
-                    pm_forces.push((smp.s, bf));
+                    pm_loads.push((smp.s, l));
                 } else {
-                    per_el[smp.element] += bf;
+                    per_el[smp.element].0 += l.0;
+                    per_el[smp.element].1 += l.1;
                 }
             }
-            // suffix[e] = force of elements e.. plus point masses beyond element e's start
-            let mut suffix = vec![Vector3::zeros(); ne + 1];
+            // suffix[e] = load of elements e.. plus point masses beyond element e's start
+            let mut suffix = vec![(Vector3::zeros(), Vector3::zeros()); ne + 1];
             for e in (0..ne).rev() {
                 let el = &self.mesh.elements[e];
-                let pm: Vector3<f64> = pm_forces.iter().filter(|(s, _)| *s > el.s[0] && *s <= el.s[1]).map(|(_, v)| *v).sum();
-                suffix[e] = suffix[e + 1] + per_el[e] + pm;
+                let mut acc = (suffix[e + 1].0 + per_el[e].0, suffix[e + 1].1 + per_el[e].1);
+                for (_, (pf, pm)) in pm_loads.iter().filter(|(s, _)| *s > el.s[0] && *s <= el.s[1]) {
+                    acc.0 += pf;
+                    acc.1 += pm;
+                }
+                suffix[e] = acc;
             }
             for e in 0..ne {
                 let el = &self.mesh.elements[e];
-                let t = el.frame0.column(0).into_owned();
+                let r0t = el.frame0.transpose();
                 let mut kg = element::Mat12::zeros();
                 for (g, (sigma, _)) in GAUSS.iter().enumerate() {
-                    // resultant body force on everything outboard of σ_g: the elements beyond
-                    // this one, its own mass over [σ_g, 1] and the point masses in between
-                    let mut force = suffix[e + 1];
+                    // resultant load on everything outboard of σ_g: the elements beyond this
+                    // one, its own mass over [σ_g, 1] and the point masses in between
+                    let (mut force, mut moment) = suffix[e + 1];
                     for (w, mp) in &outboard[e][g] {
-                        force += *w * mp.body_force(&f);
+                        let l = load(*w, mp, &f);
+                        force += l.0;
+                        moment += l.1;
                     }
                     let s_here = el.arc(*sigma);
-                    for (s, pf) in &pm_forces {
+                    for (s, (pf, pm)) in &pm_loads {
                         if *s > s_here && *s <= el.s[1] {
                             force += pf;
+                            moment += pm;
                         }
                     }
-                    kg += t.dot(&force) * unit[e][g];
+                    // about the section's reference point, in the element frame
+                    let r_g = el.point(*sigma);
+                    let fl = r0t * force;
+                    let ml = r0t * (moment - r_g.cross(&force));
+                    let res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
+                    for (c, r) in res.iter().enumerate().take(components) {
+                        kg += *r * unit[e][g * components + c];
+                    }
                 }
                 if proj == Projection::Complemented {
                     for &i in &by_element[e] {
@@ -387,3 +435,12 @@ impl FfrModel {
     }
 }
 
+/// The mass properties per length of the section at σ of element `el`, in the root frame.
+fn section_mass_point(mesh: &Mesh, el: &super::mesh::ElementGeom, sigma: f64) -> MassPoint {
+    let sec = mesh.section_at(el.arc(sigma));
+    let f = el.frame(sec.twist);
+    let (e2, e3) = (f.column(1).into_owned(), f.column(2).into_owned());
+    let c = sec.cg[0] * e2 + sec.cg[1] * e3;
+    let j = sec.m_xixi * e2 * e2.transpose() + sec.m_etaeta * e3 * e3.transpose() + sec.m_xieta * (e2 * e3.transpose() + e3 * e2.transpose());
+    MassPoint { r: el.point(sigma), m: sec.mass, c, j }
+}

@@ -21,6 +21,6 @@ pub mod section;
 pub mod validate;
 
 pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
-pub use ffr::{FfrModel, ModelOptions};
+pub use ffr::{FfrModel, GeometricStiffness, ModelOptions};
 pub use hub::{steady_rotation, HubMotion};
 pub use section::Projection;

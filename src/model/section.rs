@@ -117,6 +117,13 @@ impl MassPoint {
         self.m * (f.beta - f.a * self.r - f.a * self.c)
     }
 
+    /// Resultant moment of the field's body forces on this section about its reference-axis
+    /// point, ∫ρ u_A × b(r + u_A) dA = m c × b₀ − Σᵢⱼ Jᵢⱼ eᵢ × (Ã eⱼ) (N·m/m or N·m).
+    pub fn body_moment(&self, f: &Field) -> Vector3<f64> {
+        let b0 = f.beta - f.a * self.r;
+        (self.m * self.c).cross(&b0) - cross_moment(&self.j, &f.a)
+    }
+
     /// Geometric stiffness on the section rotation from the second-order motion of the offset
     /// particles, u_A → u_A + θ̃u_A + ½θ̃θ̃u_A, under the body force f = ρ b(u₀):
     /// K_θ = (∫f·u_A) I − sym(∫f u_Aᵀ) (acts on θ = S_rot q).
