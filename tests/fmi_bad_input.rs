@@ -958,7 +958,7 @@ fn unknown_vrs() -> Vec<(u32, &'static str)> {
         (VR_ROOT_FORCE - 1, "gap before root.force"),
         (VR_TIP_ROT + 3, "one past tip.rot"),
         (VR_PROJECTION - 1, "gap before the parameters"),
-        (VR_INITIAL_STATE + 1, "one past initial_state"),
+        (VR_GEOMETRIC_STIFFNESS + 1, "one past structure.geometric_stiffness"),
         (VR_STATIONS - 1, "gap before aero.count"),
         (VR_STATIONS + 1, "one past aero.count"),
         (STATION_BASE - 1, "one before the station block"),
@@ -1169,7 +1169,7 @@ fn g_range() -> Vec<Case> {
     }
     one(&mut out, Acc::SetReal, VR_DAMPING_SCALE, "structure.damping_scale", 0.0, true, None);
     // enumerations: the items of <TypeDefinitions> are 1 and 2
-    for (vr, name) in [(VR_PROJECTION, "inertial_loads"), (VR_INITIAL_STATE, "initial_state")] {
+    for (vr, name) in [(VR_PROJECTION, "inertial_loads"), (VR_INITIAL_STATE, "initial_state"), (VR_GEOMETRIC_STIFFNESS, "structure.geometric_stiffness")] {
         for x in [0.0, 3.0, -1.0, i32::MIN as f64, i32::MAX as f64] {
             one(&mut out, Acc::SetInteger, vr, name, x, false, None);
         }
@@ -1337,7 +1337,7 @@ fn g_state_data() -> Vec<Case> {
         fix_checksum(&mut b);
         (format!("{desc} (checksum fixed)"), b)
     };
-    bad.push(fixed("version 2", &|b| b[8..12].copy_from_slice(&2u32.to_le_bytes())));
+    bad.push(fixed("version 3 (an unknown future version)", &|b| b[8..12].copy_from_slice(&3u32.to_le_bytes())));
     bad.push(fixed("GUID hash of another FMU", &|b| b[12] ^= 1));
     bad.push(fixed("stations + 1", &|b| b[20..24].copy_from_slice(&(ns as u32 + 1).to_le_bytes())));
     bad.push(fixed("stations 0", &|b| b[20..24].copy_from_slice(&0u32.to_le_bytes())));

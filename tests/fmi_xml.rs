@@ -65,9 +65,9 @@ fn xml_and_value_reference_table_agree() {
         let xml = model_description("{guid}", "test", stations, &s);
         let (vars, outputs, guid) = parse(&xml);
         assert_eq!(guid, "{guid}");
-        // 12 hub inputs, 12 fixed outputs, 7 parameters, the station count; per station
+        // 12 hub inputs, 12 fixed outputs, 8 parameters, the station count; per station
         // force 3, moment 3, disp 3, vel 3, rot 3, s 1, offset 2
-        assert_eq!(vars.len(), 12 + 12 + 7 + 1 + 18 * stations);
+        assert_eq!(vars.len(), 12 + 12 + 8 + 1 + 18 * stations);
         let mut seen = std::collections::HashSet::new();
         for v in &vars {
             assert!(seen.insert(v.vr), "value reference {} twice", v.vr);

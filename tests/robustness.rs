@@ -7,6 +7,10 @@ use ffr_blade::fmi::variables::*;
 mod common;
 use common::fmu::{guid, silent_callbacks, unique, Fmu};
 
+/// The tests of this binary run one at a time: the memory test reads the resident set size of
+/// the whole process, which another test's instances would change.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn start(modal: bool, omega: f64) -> Fmu {
     let f = Fmu::instantiate(&unique("r"), guid(), None, silent_callbacks(), false).unwrap();
     f.enter_initialization();
@@ -37,6 +41,7 @@ fn run(f: &Fmu, steps: usize, seed: f64) -> Vec<f64> {
 
 #[test]
 fn eight_instances_in_eight_threads_equal_eight_serial_runs() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let serial: Vec<Vec<f64>> = (0..8).map(|i| run(&start(i % 2 == 1, 30.0 + i as f64), 400, i as f64)).collect();
     let handles: Vec<_> = (0..8)
         .map(|i| {
@@ -60,6 +65,7 @@ fn rss_kib() -> usize {
 
 #[test]
 fn a_million_steps_without_time_drift_or_memory_growth() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let f = start(true, 44.4);
     let vr_tip = VR_TIP_DISP + 2;
     let h = 1e-3;

@@ -23,11 +23,12 @@ pub struct Params {
     pub modes: usize,
     pub damping_scale: f64,
     pub initial: InitialState,
+    pub geometric_stiffness: GeometricStiffness,
 }
 
 impl Default for Params {
     fn default() -> Self {
-        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady }
+        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady, geometric_stiffness: GeometricStiffness::Full }
     }
 }
 
@@ -37,6 +38,14 @@ pub fn projection_code(p: Projection) -> i32 {
         1
     } else {
         2
+    }
+}
+
+pub fn geometric_code(g: GeometricStiffness) -> i32 {
+    if g == GeometricStiffness::Axial {
+        2
+    } else {
+        1
     }
 }
 
@@ -59,6 +68,7 @@ impl Params {
             Param::Modes => Value::Integer(self.modes as i32),
             Param::DampingScale => Value::Real(self.damping_scale),
             Param::InitialState => Value::Integer(initial_code(self.initial)),
+            Param::GeometricStiffness => Value::Integer(geometric_code(self.geometric_stiffness)),
         }
     }
 
@@ -93,6 +103,13 @@ impl Params {
                     _ => return Err(format!("{name} = {c}: 1 (rest) or 2 (steady)")),
                 }
             }
+            (Param::GeometricStiffness, Value::Integer(c)) => {
+                self.geometric_stiffness = match c {
+                    1 => GeometricStiffness::Full,
+                    2 => GeometricStiffness::Axial,
+                    _ => return Err(format!("{name} = {c}: 1 (full) or 2 (axial)")),
+                }
+            }
             // the upper bound (the model's DOF count) is checked when the model is built
             (Param::Modes, Value::Integer(c)) => {
                 range(c >= 1, "must be at least 1", c.to_string())?;
@@ -107,7 +124,7 @@ impl Params {
     /// Every parameter in its range (for parameters read from state bytes).
     pub fn check(&self) -> Result<(), String> {
         let mut copy = *self;
-        for p in [Param::Projection, Param::HMax, Param::RhoInf, Param::Modal, Param::Modes, Param::DampingScale, Param::InitialState] {
+        for p in [Param::Projection, Param::HMax, Param::RhoInf, Param::Modal, Param::Modes, Param::DampingScale, Param::InitialState, Param::GeometricStiffness] {
             copy.set(p, &format!("{p:?}"), self.get(p))?;
         }
         Ok(())
@@ -120,7 +137,7 @@ impl Params {
             h_max: self.h_max,
             form: if self.modal { Form::Modal { modes: self.modes, reference_speed: nominal_speed } } else { Form::Nodal },
             initial: self.initial,
-            model: ModelOptions { projection: self.projection, geometric_stiffness: GeometricStiffness::Full },
+            model: ModelOptions { projection: self.projection, geometric_stiffness: self.geometric_stiffness },
         }
     }
 }

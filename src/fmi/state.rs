@@ -1,7 +1,8 @@
 //! FMU state bytes: a versioned, pointer-free little-endian format with a checksum.
 //!
 //! ```text
-//! magic "FFRBLADE" | version u32 | GUID hash u64 | stations u32 | params | state u8
+//! magic "FFRBLADE" | version u32 | GUID hash u64 | stations u32 | params (incl. the
+//! geometric-stiffness code since version 2) | state u8
 //! | start time f64 | time f64 | inputs (12 + 6N) f64 | has-sim u8 | m u32 | x, v, a (m f64 each)
 //! | FNV-1a checksum u64 of everything before
 //! ```
@@ -9,13 +10,14 @@
 //! encode a [`Snapshot`]; what the instance makes of one is the instance's business.
 
 use super::config::fnv1a;
-use super::params::{initial_code, projection_code, Params};
+use super::params::{geometric_code, initial_code, projection_code, Params};
+use crate::model::GeometricStiffness;
 use super::status::State;
 use crate::model::Projection;
 use crate::sim::InitialState;
 
 const MAGIC: &[u8; 8] = b"FFRBLADE";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 const SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// What the state bytes hold: an instance's parameters, state, times, inputs (packed) and
@@ -50,6 +52,7 @@ pub fn encode(snap: &Snapshot, guid: &str) -> Vec<u8> {
         b.extend_from_slice(&x.to_le_bytes());
     }
     b.push(initial_code(p.initial) as u8);
+    b.push(geometric_code(p.geometric_stiffness) as u8);
     b.push(match snap.state {
         State::Instantiated => 1,
         State::InitializationMode => 2,
@@ -158,6 +161,11 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
         2 => InitialState::Steady,
         x => return Err(format!("FMU state: bad initial-state code {x}")),
     };
+    let geometric_stiffness = match r.u8()? {
+        1 => GeometricStiffness::Full,
+        2 => GeometricStiffness::Axial,
+        x => return Err(format!("FMU state: bad geometric-stiffness code {x}")),
+    };
     let state = match r.u8()? {
         1 => State::Instantiated,
         2 => State::InitializationMode,
@@ -168,7 +176,7 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
     };
     let start_time = r.f64()?;
     let time = r.f64()?;
-    let params = Params { projection, h_max, rho_inf, modal, modes, damping_scale, initial };
+    let params = Params { projection, h_max, rho_inf, modal, modes, damping_scale, initial, geometric_stiffness };
     params.check().map_err(|e| format!("FMU state: solver parameters out of range ({e})"))?;
     let inputs = r.f64s(input_count)?;
     let sim = match r.u8()? {

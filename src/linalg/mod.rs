@@ -28,6 +28,8 @@ pub trait Matrix: Clone {
     fn mul_vec(&self, x: &[f64], y: &mut [f64]);
     /// A zero matrix of the same shape.
     fn zeros_like(&self) -> Self;
+    /// self += a · other (same shape).
+    fn axpy(&mut self, a: f64, other: &Self);
 }
 
 /// A factorisation of a [`Matrix`] into preallocated storage.
@@ -47,6 +49,9 @@ impl Matrix for Band {
     }
     fn zeros_like(&self) -> Self {
         Band::zeros(self.n(), self.kd())
+    }
+    fn axpy(&mut self, a: f64, other: &Self) {
+        Band::axpy(self, a, other)
     }
 }
 
@@ -71,6 +76,9 @@ impl Matrix for Dense {
     }
     fn zeros_like(&self) -> Self {
         Dense::zeros(self.n())
+    }
+    fn axpy(&mut self, a: f64, other: &Self) {
+        Dense::axpy(self, a, other)
     }
 }
 

@@ -145,6 +145,7 @@ impl FfrModel {
                 k_geo: (0..N_FIELD_BASIS).map(|_| Band::zeros(n, KD)).collect(),
                 q_field: vec![vec![0.0; n]; N_FIELD_BASIS],
                 damping: Damping::None,
+                k_load: Vec::new(),
             },
             s_bar: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
             first_moment: Vector3::zeros(),
@@ -220,7 +221,7 @@ impl FfrModel {
         m
     }
 
-    fn scatter(band: &mut Band, map: &[Option<usize>; 12], k: &element::Mat12) {
+    pub(crate) fn scatter(band: &mut Band, map: &[Option<usize>; 12], k: &element::Mat12) {
         for a in 0..12 {
             let Some(i) = map[a] else { continue };
             for b in 0..12 {
@@ -301,27 +302,16 @@ impl FfrModel {
         }
     }
 
-    /// K_geo,k of the 12 basis fields: the geometric stiffness of the steady stress
-    /// resultants the field's body forces put on the blade (all six with `full`, the axial
-    /// force alone otherwise), plus K_θ of the offset mass particles.
-    fn assemble_geometric(&mut self, proj: Projection, full: bool) {
-        let ne = self.mesh.elements.len();
-        // Field-independent geometry, computed once for the 12 basis fields:
-        // - per element and resultant sampling point σ_g, the mass points of the element's
-        //   own part outboard of σ_g, [σ_g, 1], with their quadrature weights;
-        // - per element, the geometric stiffness of each unit resultant component at each σ_g
-        //   in the root frame (the element matrix is linear in the sampled resultants);
-        // - per element, its mass samples (for K_θ).
-        let components = if full { 6 } else { 1 };
-        let mut outboard: Vec<[Vec<(f64, MassPoint)>; 4]> = Vec::with_capacity(ne);
-        let mut unit: Vec<Vec<element::Mat12>> = Vec::with_capacity(ne);
-        for el in &self.mesh.elements {
-            outboard.push(GAUSS.map(|(sigma, _)| {
-                let l = el.length * (1.0 - sigma);
-                GAUSS.iter().map(|(g, w)| (w * l, section_mass_point(&self.mesh, el, sigma + g * (1.0 - sigma)))).collect()
-            }));
-            let tt: [f64; 4] = GAUSS.map(|(sig, _)| self.mesh.section_at(el.arc(sig)).tension_torsion);
-            unit.push(
+    /// Per element, the geometric stiffness (root frame) of each unit steady resultant
+    /// component at each of its four sampling points σ_g: index 6g + c with c over
+    /// (N, V₂, V₃, M₁, M₂, M₃), of which the first `components` (6: full, 1: axial force).
+    /// The element matrix is linear in the sampled resultants.
+    pub(crate) fn unit_geometric(&self, components: usize) -> Vec<Vec<element::Mat12>> {
+        self.mesh
+            .elements
+            .iter()
+            .map(|el| {
+                let tt: [f64; 4] = GAUSS.map(|(sig, _)| self.mesh.section_at(el.arc(sig)).tension_torsion);
                 (0..4 * components)
                     .map(|gc| {
                         let (g, c) = (gc / components, gc % components);
@@ -334,9 +324,55 @@ impl FfrModel {
                         });
                         element::matrix_global(&element::geometric_full_local(el.length, &res, &tt), &el.frame0)
                     })
-                    .collect(),
-            );
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The geometric stiffness of element e (root frame) under the steady load whose
+    /// resultant on everything outboard of σ_g is `outboard(g)` = (force, moment about the
+    /// root origin), both in the root frame; `unit` from [`Self::unit_geometric`].
+    pub(crate) fn element_geometric(&self, e: usize, unit: &[element::Mat12], components: usize, outboard: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> element::Mat12 {
+        let el = &self.mesh.elements[e];
+        let r0t = el.frame0.transpose();
+        let mut kg = element::Mat12::zeros();
+        for (g, (sigma, _)) in GAUSS.iter().enumerate() {
+            let (force, moment) = outboard(g);
+            // about the section's reference point, in the element frame
+            let fl = r0t * force;
+            let ml = r0t * (moment - el.point(*sigma).cross(&force));
+            let res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
+            for (c, r) in res.iter().enumerate().take(components) {
+                if *r != 0.0 {
+                    kg += *r * unit[g * components + c];
+                }
+            }
         }
+        kg
+    }
+
+    /// K_geo,k of the 12 basis fields: the geometric stiffness of the steady stress
+    /// resultants the field's body forces put on the blade (all six with `full`, the axial
+    /// force alone otherwise), plus K_θ of the offset mass particles.
+    fn assemble_geometric(&mut self, proj: Projection, full: bool) {
+        let ne = self.mesh.elements.len();
+        // Field-independent geometry, computed once for the 12 basis fields: per element and
+        // resultant sampling point σ_g, the mass points of the element's own part outboard of
+        // σ_g, [σ_g, 1], with their quadrature weights; the unit-resultant matrices; per
+        // element, its mass samples (for K_θ).
+        let components = if full { 6 } else { 1 };
+        let outboard: Vec<[Vec<(f64, MassPoint)>; 4]> = self
+            .mesh
+            .elements
+            .iter()
+            .map(|el| {
+                GAUSS.map(|(sigma, _)| {
+                    let l = el.length * (1.0 - sigma);
+                    GAUSS.iter().map(|(g, w)| (w * l, section_mass_point(&self.mesh, el, sigma + g * (1.0 - sigma)))).collect()
+                })
+            })
+            .collect();
+        let unit = self.unit_geometric(components);
         let mut by_element: Vec<Vec<usize>> = vec![Vec::new(); ne];
         for (i, smp) in self.samples.iter().enumerate() {
             by_element[smp.element].push(i);
@@ -373,33 +409,24 @@ impl FfrModel {
             }
             for e in 0..ne {
                 let el = &self.mesh.elements[e];
-                let r0t = el.frame0.transpose();
-                let mut kg = element::Mat12::zeros();
-                for (g, (sigma, _)) in GAUSS.iter().enumerate() {
-                    // resultant load on everything outboard of σ_g: the elements beyond this
-                    // one, its own mass over [σ_g, 1] and the point masses in between
+                // resultant load on everything outboard of σ_g: the elements beyond this one,
+                // its own mass over [σ_g, 1] and the point masses in between
+                let mut kg = self.element_geometric(e, &unit[e], components, |g| {
                     let (mut force, mut moment) = suffix[e + 1];
                     for (w, mp) in &outboard[e][g] {
                         let l = load(*w, mp, &f);
                         force += l.0;
                         moment += l.1;
                     }
-                    let s_here = el.arc(*sigma);
+                    let s_here = el.arc(GAUSS[g].0);
                     for (s, (pf, pm)) in &pm_loads {
                         if *s > s_here && *s <= el.s[1] {
                             force += pf;
                             moment += pm;
                         }
                     }
-                    // about the section's reference point, in the element frame
-                    let r_g = el.point(*sigma);
-                    let fl = r0t * force;
-                    let ml = r0t * (moment - r_g.cross(&force));
-                    let res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
-                    for (c, r) in res.iter().enumerate().take(components) {
-                        kg += *r * unit[e][g * components + c];
-                    }
-                }
+                    (force, moment)
+                });
                 if proj == Projection::Complemented {
                     for &i in &by_element[e] {
                         let smp = &self.samples[i];

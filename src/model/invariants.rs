@@ -51,6 +51,10 @@ pub struct Invariants<M> {
     /// Q_k, steady load of basis field k.
     pub q_field: Vec<Vec<f64>>,
     pub damping: Damping<M>,
+    /// Geometric stiffness of the steady stress of each packed station load value
+    /// [f₁; m₁; …; f_N; m_N] (`AeroModel::load_stiffness`); empty where the loads' steady
+    /// stress is not modelled.
+    pub k_load: Vec<M>,
 }
 
 impl<M: Matrix> Invariants<M> {
@@ -68,6 +72,22 @@ impl<M: Matrix> Invariants<M> {
             }
         }
         k.set_combination(&terms);
+    }
+
+    /// K of the motion and the station loads: [`Self::stiffness_into`] plus Σᵢ lᵢ K_load,i
+    /// over the packed load values `loads` (no allocation).
+    pub fn loaded_stiffness_into(&self, motion: &HubMotion, loads: impl Iterator<Item = f64>, k: &mut M) {
+        self.stiffness_into(motion, k);
+        for (l, kl) in loads.zip(&self.k_load) {
+            if l != 0.0 {
+                k.axpy(l, kl);
+            }
+        }
+    }
+
+    /// Whether the stiffness depends on the station loads.
+    pub fn load_dependent(&self) -> bool {
+        !self.k_load.is_empty()
     }
 
     /// G(ω) = 2 Σ ω̃ᵢⱼ Pᵢⱼ, plus D where `with_damping` and the damping is a matrix of this
@@ -128,6 +148,7 @@ impl<M: Matrix> Invariants<M> {
             k_geo: self.k_geo.iter().map(&matrix).collect(),
             q_field: self.q_field.iter().map(|v| vector(v)).collect(),
             damping: damping(&self.damping),
+            k_load: self.k_load.iter().map(&matrix).collect(),
         }
     }
 }

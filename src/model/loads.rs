@@ -12,7 +12,7 @@ use super::blade::AeroLayout;
 use super::element::{self, Mat6x12, GAUSS};
 use super::ffr::FfrModel;
 use super::section::Projection;
-use crate::linalg::tilde;
+use crate::linalg::{tilde, Band};
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// One integration point of the load distribution.
@@ -26,6 +26,9 @@ pub(crate) struct LoadPoint {
     pub(crate) offset: Vector3<f64>,
     /// Interpolation: (station, weight × quadrature weight) pairs.
     pub(crate) stations: [(usize, f64); 2],
+    /// Element and arc length (m) of the point.
+    pub(crate) element: usize,
+    pub(crate) s: f64,
 }
 
 /// Output rows for one station.
@@ -91,7 +94,7 @@ impl AeroModel {
                     let o = offset_at(layout, s);
                     let offset = o[0] * fr.column(1) + o[1] * fr.column(2);
                     let h = hat(layout, s);
-                    points.push(LoadPoint { map, shape, point: el.point(sig) + offset, offset, stations: [(h[0].0, h[0].1 * weight), (h[1].0, h[1].1 * weight)] });
+                    points.push(LoadPoint { map, shape, point: el.point(sig) + offset, offset, stations: [(h[0].0, h[0].1 * weight), (h[1].0, h[1].1 * weight)], element: e, s });
                 }
             }
         }
@@ -193,6 +196,83 @@ impl AeroModel {
     }
 
 
+}
+
+impl AeroModel {
+    /// The geometric stiffness of the steady stress the station loads put on the blade, one
+    /// band matrix per packed load value (6 per station: force, moment per length; the
+    /// stiffness is linear in them): the stress resultants of a unit load of station j, exact
+    /// outboard sums over the load points at their offsets, through the same element matrices
+    /// as the body-force fields ([`FfrModel::element_geometric`]); and, with the complemented
+    /// projection, K_θ of a force at the offset load point (the point turns with the section).
+    /// With `full` all six resultants, else the axial force only.
+    pub fn load_stiffness(&self, model: &FfrModel, full: bool) -> Vec<Band> {
+        let ne = model.mesh.elements.len();
+        let ns = self.station_count();
+        let components = if full { 6 } else { 1 };
+        let unit = model.unit_geometric(components);
+        let complemented = model.options.projection == Projection::Complemented;
+        let mut out = Vec::with_capacity(6 * ns);
+        let mut by_element: Vec<Vec<usize>> = vec![Vec::new(); ne];
+        for (i, p) in self.points.iter().enumerate() {
+            by_element[p.element].push(i);
+        }
+        for j in 0..ns {
+            // per element, Σ w and Σ w P of station j's load points, then the suffix sums
+            let weight = |p: &LoadPoint| p.stations.iter().filter(|(st, _)| *st == j).map(|(_, w)| *w).sum::<f64>();
+            let mut suffix = vec![(0.0, Vector3::zeros()); ne + 1];
+            for e in (0..ne).rev() {
+                let (mut w, mut wp) = suffix[e + 1];
+                for &i in &by_element[e] {
+                    let p = &self.points[i];
+                    let pw = weight(p);
+                    w += pw;
+                    wp += pw * p.point;
+                }
+                suffix[e] = (w, wp);
+            }
+            for c in 0..6 {
+                let mut k = Band::zeros(self.n, model.inv.k_s.kd());
+                let dir = Vector3::ith(c % 3, 1.0);
+                for e in 0..ne {
+                    let el = &model.mesh.elements[e];
+                    let mut kg = model.element_geometric(e, &unit[e], components, |g| {
+                        let s_here = el.arc(GAUSS[g].0);
+                        let (mut w, mut wp) = suffix[e + 1];
+                        for &i in &by_element[e] {
+                            let p = &self.points[i];
+                            if p.s > s_here {
+                                let pw = weight(p);
+                                w += pw;
+                                wp += pw * p.point;
+                            }
+                        }
+                        if c < 3 {
+                            (w * dir, wp.cross(&dir))
+                        } else {
+                            (Vector3::zeros(), w * dir)
+                        }
+                    });
+                    if complemented && c < 3 {
+                        for &i in &by_element[e] {
+                            let p = &self.points[i];
+                            let pw = weight(p);
+                            if pw != 0.0 {
+                                // ½ θᵀ [(f·u) I − sym(f uᵀ)] θ of the force f at offset u
+                                let fu = dir * p.offset.transpose();
+                                let kt = dir.dot(&p.offset) * Matrix3::identity() - 0.5 * (fu + fu.transpose());
+                                let sr = p.shape.fixed_view::<3, 12>(3, 0).into_owned();
+                                kg += pw * sr.transpose() * kt * sr;
+                            }
+                        }
+                    }
+                    FfrModel::scatter(&mut k, &model.map(e), &kg);
+                }
+                out.push(k);
+            }
+        }
+        out
+    }
 }
 
 /// Point and distributed loads given as functions of arc length (tests, statics).

@@ -108,20 +108,24 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.state.copy_from(&self.saved);
     }
 
-    /// K, C = G + D and the steady load Q₀ of a hub motion.
+    /// C = G + D and the steady load Q₀ of a hub motion.
     pub fn set_motion(&mut self, inv: &Invariants<M>, motion: &HubMotion) {
-        inv.stiffness_into(motion, &mut self.k);
         inv.coupling_into(&motion.omega, true, &mut self.c);
         inv.steady_load_into(motion, &mut self.f0);
     }
 
+    /// K of a hub motion and the packed station loads (their steady stress).
+    pub fn set_stiffness(&mut self, inv: &Invariants<M>, motion: &HubMotion, loads: impl Iterator<Item = f64>) {
+        inv.loaded_stiffness_into(motion, loads, &mut self.k);
+    }
+
     /// f = Q₀ + Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and
     /// their values.
-    pub fn set_loads<'a>(&mut self, columns: &[f64], loads: impl Iterator<Item = &'a f64>) {
+    pub fn set_loads(&mut self, columns: &[f64], loads: impl Iterator<Item = f64>) {
         self.f.copy_from_slice(&self.f0);
         let m = self.m;
         for (col, l) in loads.enumerate() {
-            if *l != 0.0 {
+            if l != 0.0 {
                 for (x, b) in self.f.iter_mut().zip(&columns[col * m..(col + 1) * m]) {
                     *x += l * b;
                 }

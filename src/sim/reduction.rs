@@ -1,5 +1,12 @@
-//! The modal form: q = Φ η with the first N undamped modes at a reference speed, and the
-//! invariants projected on them, Φᵀ A Φ (dense N × N) and Φᵀ b.
+//! The modal form: q = Φ η with the first N undamped modes at a reference speed plus one
+//! static correction vector, and the invariants projected on them, Φᵀ A Φ (dense) and Φᵀ b.
+//!
+//! The static correction vector is the steady deflection K⁻¹ Q₀ at the reference motion,
+//! M-orthogonalised against the modes: the truncated modes' share of the steady deflection,
+//! which the coupling of bending and torsion through the steady moments (the full
+//! geometric stiffness) makes large on swept blades. With it the reduced basis holds the
+//! reference steady state exactly; it is not an eigenvector, so the reduced mass is not the
+//! identity (the integrator factorises it).
 //!
 //! The basis comes from the one source of undamped modes (`linalg::eigen::undamped_basis`),
 //! the same as the Campbell analysis uses; the projected invariants are evaluated for a hub
@@ -7,7 +14,7 @@
 
 use super::options::DynamicsError;
 use crate::linalg::eigen::undamped_basis;
-use crate::linalg::{project_rows, Band, Dense};
+use crate::linalg::{dot, project_rows, Band, BandLu, Dense};
 use crate::model::invariants::{Damping, Invariants};
 use crate::model::FfrModel;
 use crate::model::HubMotion;
@@ -16,6 +23,7 @@ use crate::model::HubMotion;
 pub struct Reduction {
     pub inv: Invariants<Dense>,
     pub phi: Vec<f64>,
+    /// Number of basis vectors (the modes and the static correction vector).
     pub modes: usize,
 }
 
@@ -54,19 +62,55 @@ impl Reduction {
                 phi[j * n + i] = basis.phi[(i, j)];
             }
         }
-        let phi_m = basis.phi.subcols(0, modes);
+        // the static correction vector, where K can be solved and the modes miss a part of
+        // the steady deflection
+        let mut x = model.steady_load(reference);
+        let solved = match &basis.k_factor {
+            Some(f) => {
+                f.solve(&mut x);
+                true
+            }
+            None => {
+                let mut lu = BandLu::new(n, ks.kd());
+                lu.factor(&ks).is_ok() && {
+                    lu.solve(&mut x);
+                    true
+                }
+            }
+        };
+        let mut mx = vec![0.0; n];
+        let m_norm = |v: &[f64], mv: &mut [f64]| {
+            model.inv.mass.mul_vec(v, mv);
+            dot(v, mv).max(0.0).sqrt()
+        };
+        let full = m_norm(&x, &mut mx);
+        if solved && full > 0.0 && x.iter().all(|v| v.is_finite()) {
+            for _ in 0..2 {
+                model.inv.mass.mul_vec(&x, &mut mx);
+                for j in 0..modes {
+                    let c = dot(&phi[j * n..(j + 1) * n], &mx);
+                    x.iter_mut().zip(&phi[j * n..(j + 1) * n]).for_each(|(a, p)| *a -= c * p);
+                }
+            }
+            let rest = m_norm(&x, &mut mx);
+            if rest > 1e-6 * full {
+                phi.extend(x.iter().map(|v| v / rest));
+            }
+        }
+        let coords = phi.len() / n;
+        let psi = faer::MatRef::from_column_major_slice(&phi, n, coords).to_owned();
         let inv = model.inv.map(
-            |a| project_band(a, &phi, n, modes),
-            |v| project_rows(v, n, &phi, modes),
+            |a| project_band(a, &phi, n, coords),
+            |v| project_rows(v, n, &phi, coords),
             |d| match d {
                 Damping::None => Damping::None,
                 Damping::Unavailable(why) => Damping::Unavailable(why.clone()),
-                Damping::Matrix(b) => Damping::Matrix(project_band(b, &phi, n, modes)),
+                Damping::Matrix(b) => Damping::Matrix(project_band(b, &phi, n, coords)),
                 Damping::LowRank(l) => {
-                    let p = l.project(phi_m);
-                    let mut out = Dense::zeros(modes);
-                    for i in 0..modes {
-                        for j in 0..modes {
+                    let p = l.project(psi.as_ref());
+                    let mut out = Dense::zeros(coords);
+                    for i in 0..coords {
+                        for j in 0..coords {
                             out.set(i, j, p[(i, j)]);
                         }
                     }
@@ -74,7 +118,7 @@ impl Reduction {
                 }
             },
         );
-        Ok(Reduction { inv, phi, modes })
+        Ok(Reduction { inv, phi, modes: coords })
     }
 
     /// Φᵀ of every n-long column stored one after the other (the aero projection B).

@@ -58,6 +58,11 @@ impl Inputs {
         self.aero_moment.copy_from_slice(&o.aero_moment);
     }
 
+    /// The station loads packed as [f₁; m₁; …; f_N; m_N] (6N values).
+    pub fn packed_loads(&self) -> impl Iterator<Item = f64> + '_ {
+        self.aero_force.iter().zip(&self.aero_moment).flat_map(|(f, m)| f.iter().chain(m.iter())).copied()
+    }
+
     /// Whether the station loads equal another set's.
     pub fn same_loads(&self, o: &Inputs) -> bool {
         self.aero_force == o.aero_force && self.aero_moment == o.aero_moment

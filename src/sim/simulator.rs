@@ -20,7 +20,7 @@ use super::signals::{Inputs, Outputs};
 use crate::linalg::{Band, BandLu, Dense, DenseLu};
 use crate::model::invariants::Damping;
 use crate::model::loads::AeroModel;
-use crate::model::{steady_rotation, Blade, FfrModel, HubMotion};
+use crate::model::{steady_rotation, Blade, FfrModel, GeometricStiffness, HubMotion};
 
 enum Backend {
     Nodal(Core<Band, BandLu>),
@@ -62,7 +62,9 @@ pub struct Simulator {
     pub time: f64,
     /// The inputs K, C and the load were last evaluated for (None: not evaluated).
     assembled: Option<Inputs>,
-    factored: Option<(HubMotion, f64)>,
+    /// Counts the evaluations of K; the iteration matrix was factorised for (count, h).
+    stiffness_version: u64,
+    factored: Option<(u64, f64)>,
     /// The inputs held over the last step (or since the initialisation).
     inputs: Inputs,
     /// Outputs as linear maps of the integrator's coordinates.
@@ -77,11 +79,15 @@ impl Simulator {
         if !(options.h_max.is_finite() && options.h_max > 0.0) {
             return Err(DynamicsError::Step(options.h_max));
         }
-        let model = FfrModel::new(blade, options.model);
+        let mut model = FfrModel::new(blade, options.model);
         if let Damping::Unavailable(why) = &model.inv.damping {
             return Err(DynamicsError::Damping(why.clone()));
         }
         let aero = AeroModel::new(&model, &blade.aero);
+        // the steady stress of the station loads stiffens or softens the blade as they change
+        if options.model.geometric_stiffness != GeometricStiffness::None {
+            model.inv.k_load = aero.load_stiffness(&model, options.model.geometric_stiffness == GeometricStiffness::Full);
+        }
         let n = model.n;
         let ns = aero.station_count();
         let nodal_map = OutputMap::new(&model, &aero);
@@ -95,8 +101,8 @@ impl Simulator {
             Form::Modal { modes, reference_speed } => {
                 let reduced = Reduction::new(&model, &steady_rotation(&blade.rotor, reference_speed), modes)?;
                 let b = reduced.project_columns(aero.matrix(), n);
-                let core = Core::new(&reduced.inv, modes)?;
-                let out_map = nodal_map.projected(&reduced.phi, modes);
+                let core = Core::new(&reduced.inv, reduced.modes)?;
+                let out_map = nodal_map.projected(&reduced.phi, reduced.modes);
                 (Backend::Modal { core, reduced, b }, out_map)
             }
         };
@@ -106,6 +112,7 @@ impl Simulator {
             out_map,
             time: 0.0,
             assembled: None,
+            stiffness_version: 0,
             factored: None,
             inputs: Inputs::new(ns, HubMotion::default()),
             model,
@@ -138,9 +145,12 @@ impl Simulator {
         if motion_changed {
             with_form!(self, core, inv, _b => core.set_motion(inv, &inputs.motion));
         }
+        if motion_changed || (loads_changed && self.model.inv.load_dependent()) {
+            with_form!(self, core, inv, _b => core.set_stiffness(inv, &inputs.motion, inputs.packed_loads()));
+            self.stiffness_version += 1;
+        }
         if loads_changed {
-            let loads = inputs.aero_force.iter().zip(&inputs.aero_moment).flat_map(|(f, m)| f.iter().chain(m.iter()));
-            with_form!(self, core, _inv, b => core.set_loads(b, loads));
+            with_form!(self, core, _inv, b => core.set_loads(b, inputs.packed_loads()));
         }
         match &mut self.assembled {
             Some(a) => a.copy_from(inputs),
@@ -178,7 +188,8 @@ impl Simulator {
         self.assemble(inputs);
         let nsub = ((dt / self.options.h_max) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let h = dt / nsub as f64;
-        let refactor = !matches!(&self.factored, Some((m, hh)) if *m == inputs.motion && *hh == h);
+        let version = self.stiffness_version;
+        let refactor = !matches!(&self.factored, Some((v, hh)) if *v == version && *hh == h);
         let p = self.params;
         let limit = 1e6 * self.model.mesh.length.max(1.0);
         let time = self.time;
@@ -205,7 +216,7 @@ impl Simulator {
         });
         match r {
             Ok(()) => {
-                self.factored = Some((inputs.motion, h));
+                self.factored = Some((self.stiffness_version, h));
                 self.time += dt;
                 self.inputs.copy_from(inputs);
                 Ok(())
