@@ -1,6 +1,7 @@
 //! The FMU's own computation through its C API, in-process: real-time factor of fmi2DoStep
 //! for the default blade with a 1 ms internal step and 10 ms communication steps, nodal and
-//! modal (10 modes). Used by packaging/bench. NO_OUTPUTS=1 skips fmi2GetReal, to separate the
+//! modal (10 and 20 modes), with the full and the axial geometric stiffness. Used by
+//! packaging/bench. NO_OUTPUTS=1 skips fmi2GetReal, to separate the
 //! cost of the outputs (linear maps of the coordinates, src/model/outputs.rs) from the step.
 
 use ffr_blade::fmi::config;
@@ -9,7 +10,7 @@ use ffr_blade::fmi::variables::*;
 use std::ffi::CString;
 use std::time::Instant;
 
-fn run(modal: bool, modes: i32) -> f64 {
+fn run(modal: bool, modes: i32, geometric: i32) -> f64 {
     let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
     let guid = CString::new(config::embedded(None).unwrap().guid).unwrap();
     let name = CString::new("speed").unwrap();
@@ -21,6 +22,8 @@ fn run(modal: bool, modes: i32) -> f64 {
         fmi2SetBoolean(c, &vm, 1, &b);
         let vn = VR_MODES;
         fmi2SetInteger(c, &vn, 1, &modes);
+        let vg = VR_GEOMETRIC_STIFFNESS;
+        fmi2SetInteger(c, &vg, 1, &geometric);
         let vw = VR_HUB_OMEGA + 2;
         let w = 44.4;
         fmi2SetReal(c, &vw, 1, &w);
@@ -47,9 +50,13 @@ fn run(modal: bool, modes: i32) -> f64 {
 
 fn main() {
     println!("FMU computation (fmi2SetReal + fmi2DoStep + fmi2GetReal, 10 ms communication step, 1 ms internal step), 5 runs, times faster than real time (min / median / max):");
-    for (label, modal, modes) in [("nodal, 20 elements", false, 20), ("modal, 10 modes", true, 10), ("modal, 20 modes", true, 20)] {
-        let mut r: Vec<f64> = (0..5).map(|_| run(modal, modes)).collect();
-        r.sort_by(|a, b| a.total_cmp(b));
-        println!("  {label}: {:.0} / {:.0} / {:.0}", r[0], r[2], r[4]);
+    // the station loads change at every communication step: with the full geometric
+    // stiffness K follows them (and the iteration matrix is refactorised), with `axial` not
+    for (geometric, gname) in [(1, "full"), (2, "axial")] {
+        for (label, modal, modes) in [("nodal, 20 elements", false, 20), ("modal, 10 modes", true, 10), ("modal, 20 modes", true, 20)] {
+            let mut r: Vec<f64> = (0..5).map(|_| run(modal, modes, geometric)).collect();
+            r.sort_by(|a, b| a.total_cmp(b));
+            println!("  {label}, geometric stiffness {gname}: {:.0} / {:.0} / {:.0}", r[0], r[2], r[4]);
+        }
     }
 }

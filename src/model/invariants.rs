@@ -74,10 +74,10 @@ impl<M: Matrix> Invariants<M> {
         k.set_combination(&terms);
     }
 
-    /// K of the motion and the station loads: [`Self::stiffness_into`] plus Σᵢ lᵢ K_load,i
-    /// over the packed load values `loads` (no allocation).
-    pub fn loaded_stiffness_into(&self, motion: &HubMotion, loads: impl Iterator<Item = f64>, k: &mut M) {
-        self.stiffness_into(motion, k);
+    /// K with the station loads: `k_motion` ([`Self::stiffness_into`] of the motion) plus
+    /// Σᵢ lᵢ K_load,i over the packed load values `loads`, into `k` (no allocation).
+    pub fn add_load_stiffness(&self, k_motion: &M, loads: impl Iterator<Item = f64>, k: &mut M) {
+        k.set_combination(&[(1.0, k_motion)]);
         for (l, kl) in loads.zip(&self.k_load) {
             if l != 0.0 {
                 k.axpy(l, kl);

@@ -63,6 +63,8 @@ struct Scratch {
 #[derive(Clone)]
 pub struct Core<M, F> {
     pub m: usize,
+    /// K of the hub motion alone, and K with the steady stress of the station loads.
+    k_motion: M,
     k: M,
     c: M,
     s: M,
@@ -85,6 +87,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         mass_lu.factor_from(&inv.mass)?;
         Ok(Core {
             m,
+            k_motion: inv.mass.zeros_like(),
             k: inv.mass.zeros_like(),
             c: inv.mass.zeros_like(),
             s: inv.mass.zeros_like(),
@@ -108,15 +111,16 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.state.copy_from(&self.saved);
     }
 
-    /// C = G + D and the steady load Q₀ of a hub motion.
+    /// K of the motion alone, C = G + D and the steady load Q₀ of a hub motion.
     pub fn set_motion(&mut self, inv: &Invariants<M>, motion: &HubMotion) {
+        inv.stiffness_into(motion, &mut self.k_motion);
         inv.coupling_into(&motion.omega, true, &mut self.c);
         inv.steady_load_into(motion, &mut self.f0);
     }
 
-    /// K of a hub motion and the packed station loads (their steady stress).
-    pub fn set_stiffness(&mut self, inv: &Invariants<M>, motion: &HubMotion, loads: impl Iterator<Item = f64>) {
-        inv.loaded_stiffness_into(motion, loads, &mut self.k);
+    /// K of the motion (as last set) with the steady stress of the packed station loads.
+    pub fn set_stiffness(&mut self, inv: &Invariants<M>, loads: impl Iterator<Item = f64>) {
+        inv.add_load_stiffness(&self.k_motion, loads, &mut self.k);
     }
 
     /// f = Q₀ + Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and

@@ -146,7 +146,7 @@ impl Simulator {
             with_form!(self, core, inv, _b => core.set_motion(inv, &inputs.motion));
         }
         if motion_changed || (loads_changed && self.model.inv.load_dependent()) {
-            with_form!(self, core, inv, _b => core.set_stiffness(inv, &inputs.motion, inputs.packed_loads()));
+            with_form!(self, core, inv, _b => core.set_stiffness(inv, inputs.packed_loads()));
             self.stiffness_version += 1;
         }
         if loads_changed {
