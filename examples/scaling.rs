@@ -54,46 +54,36 @@ fn main() {
     }
     let x: Vec<f64> = counts.iter().map(|&n| n as f64).collect();
     println!("fitted growth exponent: campbell point {:.2}, time step {:.2}", fit(&x, &tc), fit(&x, &ts));
-    println!();
-    println!("elements  campbell point at nominal speed, 10 modes (ms)");
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    for n in [20usize, 80, 320, 1280, 2000] {
+    timed("campbell point at nominal speed, 10 modes", &[20, 80, 320, 1280, 2000], |n| {
         blade.discretisation = Discretisation::Uniform(n);
         let model = FfrModel::new(&blade, ModelOptions::default());
         let motion = steady_rotation(&blade.rotor, speed);
-        let reps = if n >= 1280 { 3 } else { 5 };
-        let mut refused = None;
-        let c = median((0..reps).map(|_| {
-            let t = Instant::now();
-            if let Err(e) = std::hint::black_box(modes_at(&model, &motion, 10)) {
-                refused = Some(e.to_string());
-            }
-            t.elapsed().as_secs_f64() * 1e3
-        }).collect());
-        match refused {
-            None => {
-                println!("{n:8}  {c:10.2}");
-                xs.push(n as f64);
-                ys.push(c);
-            }
-            Some(e) => println!("{n:8}  {c:10.2}  refused: {e}"),
-        }
-    }
-    if xs.len() >= 2 {
-        println!("fitted growth exponent (answered meshes): campbell point {:.2}", fit(&xs, &ys));
-    }
-    println!();
-    println!("elements  FMU setup, modal form with 20 modes: model, basis, projections, output maps (ms)");
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
-    for n in [20usize, 80, 160, 320, 1280, 2000] {
+        Box::new(move || modes_at(&model, &motion, 10).map(|_| ()).map_err(|e| e.to_string()))
+    });
+    timed("FMU setup, modal form with 20 modes: model, basis, projections, output maps", &[20, 80, 160, 320, 1280, 2000], |n| {
         blade.discretisation = Discretisation::Uniform(n);
         let opts = DynamicsOptions { rho_inf: 0.8, h_max: 1e-3, form: Form::Modal { modes: 20, reference_speed: speed }, initial: InitialState::Steady, model: ModelOptions::default() };
+        let b = blade.clone();
+        Box::new(move || Simulator::new(&b, opts).map(|_| ()).map_err(|e| e.to_string()))
+    });
+}
+
+type Job = Box<dyn Fn() -> Result<(), String>>;
+
+/// Times `prepare(n)`'s job on each mesh (median of a few runs, ms), prints it or the reason
+/// it was refused, and the growth exponent over the answered meshes.
+fn timed(what: &str, meshes: &[usize], mut prepare: impl FnMut(usize) -> Job) {
+    println!();
+    println!("elements  {what} (ms)");
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for &n in meshes {
+        let job = prepare(n);
         let reps = if n >= 1280 { 1 } else { 3 };
         let mut refused = None;
         let c = median((0..reps).map(|_| {
             let t = Instant::now();
-            if let Err(e) = std::hint::black_box(Simulator::new(&blade, opts)) {
-                refused = Some(e.to_string());
+            if let Err(e) = std::hint::black_box(job()) {
+                refused = Some(e);
             }
             t.elapsed().as_secs_f64() * 1e3
         }).collect());
@@ -107,6 +97,6 @@ fn main() {
         }
     }
     if xs.len() >= 2 {
-        println!("fitted growth exponent (answered meshes): FMU setup {:.2}", fit(&xs, &ys));
+        println!("fitted growth exponent (answered meshes): {:.2}", fit(&xs, &ys));
     }
 }

@@ -147,11 +147,7 @@ fn the_swept_strips_have_a_positive_first_flap_frequency_at_every_mesh() {
 }
 
 fn diagonal(values: &[f64]) -> Band {
-    let mut b = Band::zeros(values.len(), 2);
-    for (i, v) in values.iter().enumerate() {
-        b.add(i, i, *v);
-    }
-    b
+    Band::from_diagonal(values, 2)
 }
 
 #[test]

@@ -18,6 +18,14 @@ impl Band {
     pub fn zeros(n: usize, kd: usize) -> Band {
         Band { n, kd, data: vec![0.0; n * (2 * kd + 1)] }
     }
+    /// The diagonal matrix of `values` with half bandwidth kd.
+    pub fn from_diagonal(values: &[f64], kd: usize) -> Band {
+        let mut b = Band::zeros(values.len(), kd);
+        for (i, v) in values.iter().enumerate() {
+            b.add(i, i, *v);
+        }
+        b
+    }
     pub fn n(&self) -> usize {
         self.n
     }

@@ -34,6 +34,7 @@
 
 use super::band::{Band, BandLu};
 use super::small::dot;
+use super::inertia::inertia_check;
 use super::lanczos::{self, Decline};
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{Mat, Par, Side};
@@ -53,8 +54,6 @@ pub const ZERO_FLOOR: f64 = 1e-6;
 pub const GAP_MIN: f64 = 1e-8;
 /// Largest storage the dense path may allocate (its n × n work matrices).
 pub const DENSE_BUDGET_BYTES: f64 = 200e6;
-/// Element growth of an unpivoted LDLᵀ beyond which its inertia is not used at all.
-const GROWTH_MAX: f64 = 1e10;
 /// Number of n × n matrices the dense path holds at once (estimate for the budget).
 const DENSE_MATRICES: f64 = 6.0;
 
@@ -188,32 +187,6 @@ pub struct UndampedBasis {
     pub conditioning: Vec<f64>,
     pub certificate: Certificate,
     pub path: Path,
-}
-
-/// Result of [`inertia_check`]: element growth and margin (see [`Certificate`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inertia {
-    pub growth: f64,
-    pub margin: f64,
-}
-
-/// Whether the negative-pivot count of an unpivoted LDLᵀ `f` of A = K − σM (half bandwidth
-/// `kd`) is the inertia of A itself. The computed factors are exact for A + E with
-/// |E| ≤ γ_{kd+1} |L||D||Lᵀ| componentwise (Higham, *Accuracy and Stability*, Thm 10.3), which
-/// moves an eigenvalue λ with M-normalised φ by |φᵀEφ| ≤ γ_{kd+1} |φ|ᵀ|L||D||Lᵀ||φ| (first
-/// order). `near` lists (λ, φ) of the computed eigenpairs next to σ; σ must be at least twice
-/// that far from each, and the element growth below 1e10.
-pub fn inertia_check(f: &BandLu, kd: usize, sigma: f64, near: &[(f64, &[f64])]) -> Result<Inertia, Inertia> {
-    let growth = f.growth();
-    let u = f64::EPSILON / 2.0;
-    let gamma = (kd + 1) as f64 * u / (1.0 - (kd + 1) as f64 * u);
-    let margin = near.iter().map(|(l, x)| (l - sigma).abs() / (gamma * f.abs_quadratic(x)).max(f64::MIN_POSITIVE)).fold(f64::INFINITY, f64::min);
-    let r = Inertia { growth, margin };
-    if growth.is_finite() && growth <= GROWTH_MAX && margin >= 2.0 {
-        Ok(r)
-    } else {
-        Err(r)
-    }
 }
 
 /// The `count` lowest eigenpairs of K φ = λ M φ (K, M symmetric band, M positive definite),
@@ -623,11 +596,7 @@ mod tests {
     use super::*;
 
     fn diagonal(values: &[f64]) -> Band {
-        let mut b = Band::zeros(values.len(), 2);
-        for (i, v) in values.iter().enumerate() {
-            b.add(i, i, *v);
-        }
-        b
+        Band::from_diagonal(values, 2)
     }
 
     /// Every check refuses a pair it cannot vouch for, whatever path produced it.
@@ -668,27 +637,6 @@ mod tests {
         let twice = Mat::<f64>::from_fn(n, 8, |r, c| if r == c.min(6).max(if c == 7 { 6 } else { c }) { ((r + 1) as f64).sqrt() } else { 0.0 });
         let twice_lam: Vec<f64> = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 7.0].to_vec();
         assert!(matches!(verify(&s, &twice_lam, &twice, 8, 8), Err(EigenError::NotOrthonormal { .. })));
-    }
-
-    #[test]
-    fn the_trust_test_refuses_element_growth() {
-        // [[δ, 1], [1, δ]] without pivoting: d₂ = δ − 1/δ, growth ~ 1/δ²: the negative-pivot
-        // count (here right, 1) must not be used
-        let mut a = Band::zeros(2, 1);
-        for (i, j, v) in [(0, 0, 1e-11), (0, 1, 1.0), (1, 0, 1.0), (1, 1, 1e-11)] {
-            a.add(i, j, v);
-        }
-        let mut f = BandLu::new(2, 1);
-        f.factor(&a).unwrap();
-        let e = [1.0, 0.0];
-        let r = inertia_check(&f, 1, 0.0, &[(1.0, &e)]).unwrap_err();
-        assert!(r.growth > 1e20, "{r:?}");
-        // a well-conditioned indefinite matrix (diag(2, −1)): trusted
-        let mut b = Band::zeros(2, 1);
-        b.add(0, 0, 2.0);
-        b.add(1, 1, -1.0);
-        f.factor(&b).unwrap();
-        assert!(inertia_check(&f, 1, 0.0, &[(1.0, &e)]).is_ok());
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! LDLᵀ of K − σM, σ in a gap just above the wanted modes, equals the number of eigenvalues
 //! below σ) confirms that no mode was skipped, as a plain Lanczos iteration can do with
 //! (nearly) repeated eigenvalues; the count is trusted where the unpivoted factorisation is
-//! backward stable and σ is far enough from its neighbours ([`super::eigen::inertia_check`]).
+//! backward stable and σ is far enough from its neighbours ([`super::inertia::inertia_check`]).
 //! Otherwise the caller uses the dense solver. K must be positive definite (every pivot positive): a rotating blade whose stiffness at this
 //! speed is singular or indefinite (a hinged lag mode, a divergent one) takes the dense
 //! path.
@@ -271,11 +271,11 @@ fn sturm_confirmed(k: &Band, m: &Band, (lam, phi): (Vec<f64>, Mat<f64>), k_facto
     f.factor(&shifted).ok()?;
     // without pivoting the inertia of an indefinite matrix is only trustworthy when the
     // factorisation is backward stable and σ is farther from the neighbouring eigenvalues
-    // than its backward error can move them (see super::eigen::inertia_check)
+    // than its backward error can move them (see super::inertia::inertia_check)
     let col = |c: usize| -> Vec<f64> { (0..k.n()).map(|r| phi[(r, c)]).collect() };
     let (lo, hi) = (col(cut - 1), col(cut));
     let near: [(f64, &[f64]); 2] = [(lam[cut - 1], &lo), (lam[cut], &hi)];
-    if super::eigen::inertia_check(&f, k.kd(), sigma, &near).is_err() || f.negative_pivots() != cut {
+    if super::inertia::inertia_check(&f, k.kd(), sigma, &near).is_err() || f.negative_pivots() != cut {
         return None;
     }
     let phi = phi.subcols(0, count).to_owned();
@@ -301,11 +301,7 @@ mod tests {
     use super::*;
 
     fn diagonal(values: &[f64]) -> Band {
-        let mut b = Band::zeros(values.len(), 2);
-        for (i, v) in values.iter().enumerate() {
-            b.add(i, i, *v);
-        }
-        b
+        Band::from_diagonal(values, 2)
     }
 
     #[test]

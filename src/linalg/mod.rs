@@ -11,6 +11,7 @@
 pub mod band;
 pub mod dense;
 pub mod eigen;
+pub mod inertia;
 pub mod lanczos;
 pub mod low_rank;
 pub mod small;
