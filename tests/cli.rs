@@ -97,3 +97,24 @@ fn simulate_writes_time_histories() {
         assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
     }
 }
+
+#[test]
+fn modes_about_a_steady_aero_load() {
+    let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/aero_load_default.toml");
+    let plain = bin().args(["modes", "--modes", "6"]).output().unwrap();
+    let loaded = bin().args(["modes", "--modes", "6", "--aero-load"]).arg(&fixture).output().unwrap();
+    assert!(plain.status.success() && loaded.status.success(), "{}", String::from_utf8_lossy(&loaded.stderr));
+    assert_ne!(plain.stdout, loaded.stdout, "the steady stress of the lift changes the modes");
+    // a file for another station count names the file and the rule
+    let bad = tmp("bad_aero_load.toml");
+    std::fs::write(&bad, "[[station]]\nforce = [0.0, 0.0, 1.0]\n").unwrap();
+    let out = bin().args(["modes", "--aero-load"]).arg(&bad).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bad_aero_load.toml") && err.contains("10 aero stations"), "{err}");
+    // an unknown key names the line
+    std::fs::write(&bad, "[[station]]\nlift = 3.0\n").unwrap();
+    let out = bin().args(["modes", "--aero-load"]).arg(&bad).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("bad_aero_load.toml:2"), "{err}");
+}

@@ -142,3 +142,43 @@ fn swept_tip_strip_flap_frequencies_fall_with_sweep() {
         assert!(full[3][m] < axial[3][m], "flap {} at 45°: full {} not below axial {}", m + 1, full[3][m], axial[3][m]);
     }
 }
+
+#[test]
+fn uniform_station_loads_and_the_equal_body_force_give_the_same_geometric_stiffness() {
+    // a chordwise force q per length at every aero station (interpolated, held to root and
+    // tip: uniform) and the body force of a unit chordwise field on mass q per length are the
+    // same load; their resultants are summed over different points (load points between the
+    // stations, mass samples of the elements), so the two matrices check each other
+    let m = 0.109027;
+    let blade = strip(m, 0.0, 20);
+    let model = FfrModel::new(&blade, ModelOptions::default());
+    let aero = ffr_blade::model::loads::AeroModel::new(&model, &blade.aero);
+    let k_load = aero.load_stiffness(&model, true);
+    let mut sum = k_load[1].clone();
+    sum.scale(0.0);
+    for j in 0..aero.station_count() {
+        sum.axpy(m, &k_load[6 * j + 1]);
+    }
+    let (a, b) = (sum.to_dense(), model.inv.k_geo[CHORDWISE].to_dense());
+    let scale = b.norm_max();
+    assert!(scale > 0.0);
+    assert!((&a - &b).norm_max() <= 1e-10 * scale, "station loads and body force differ by {}", (&a - &b).norm_max() / scale);
+}
+
+#[test]
+fn steady_station_loads_enter_the_modes() {
+    // the strip under a uniform chordwise aero load at 90 % of its lateral–torsional
+    // buckling load: the lowest (flap–torsion) frequency falls well below the unloaded one
+    let m = 0.109027;
+    let blade = strip(m, 0.0, 40);
+    let q_cr = 12.85 * (EI_W * GJ).sqrt() / (L * L) / L;
+    let mut model = FfrModel::new(&blade, ModelOptions::default());
+    let unloaded = modes_at(&model, &steady_rotation(&blade.rotor, 0.0), 1).unwrap()[0].frequency_hz;
+    let aero = ffr_blade::model::loads::AeroModel::new(&model, &blade.aero);
+    let loads: Vec<f64> = (0..6 * aero.station_count()).map(|i| if i % 6 == 1 { 0.9 * q_cr } else { 0.0 }).collect();
+    model.set_steady_loads(&aero, loads).unwrap();
+    let loaded = modes_at(&model, &steady_rotation(&blade.rotor, 0.0), 1).unwrap()[0].frequency_hz;
+    assert!(loaded < 0.6 * unloaded, "flap 1 {unloaded} Hz unloaded, {loaded} Hz at 0.9 q_cr");
+    // and a wrong count is refused
+    assert!(model.set_steady_loads(&aero, vec![0.0; 5]).is_err());
+}

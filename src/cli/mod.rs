@@ -6,6 +6,7 @@ pub mod simulate;
 use crate::io::blade_or_default;
 use crate::analysis::campbell::{campbell, label_modes, Campbell};
 use crate::analysis::modal::modes_at;
+use crate::model::loads::AeroModel;
 use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, GeometricStiffness, ModelOptions, Projection};
 use clap::{Args, Parser, Subcommand};
 use std::fmt::Write as _;
@@ -36,6 +37,43 @@ struct ModelArgs {
     /// moments and torque) or axial (the axial force only, for comparison).
     #[arg(long, default_value = "full")]
     geometric_stiffness: GeometricStiffness,
+    /// Steady aero loads to linearise about at every speed: a TOML file with one
+    /// `[[station]]` per aero station of the blade, `force = [fx, fy, fz]` (N/m) and
+    /// `moment = [mx, my, mz]` (N·m/m), root frame (docs/blade-format.md).
+    #[arg(long)]
+    aero_load: Option<PathBuf>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AeroLoadFile {
+    station: Vec<AeroLoadStation>,
+}
+
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AeroLoadStation {
+    #[serde(default)]
+    force: [f64; 3],
+    #[serde(default)]
+    moment: [f64; 3],
+}
+
+/// The packed station loads of an `--aero-load` file.
+fn read_aero_load(path: &std::path::Path, stations: usize) -> Result<Vec<f64>, String> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: cannot read the file: {e}"))?;
+    let f: AeroLoadFile = toml::from_str(&text).map_err(|e| {
+        let line = e.span().map(|s| text[..s.start].matches('\n').count() + 1);
+        match line {
+            Some(l) => format!("{name}:{l}: {}", e.message()),
+            None => format!("{name}: {}", e.message()),
+        }
+    })?;
+    if f.station.len() != stations {
+        return Err(format!("{name}: {} [[station]] tables, but the blade has {stations} aero stations", f.station.len()));
+    }
+    Ok(f.station.iter().flat_map(|s| s.force.iter().chain(s.moment.iter()).copied()).collect())
 }
 
 #[derive(Subcommand)]
@@ -158,8 +196,14 @@ fn load(args: &ModelArgs) -> Result<Blade, String> {
     Ok(blade)
 }
 
-fn model(blade: &Blade, projection: Projection, geometric_stiffness: GeometricStiffness) -> FfrModel {
-    FfrModel::new(blade, ModelOptions { projection, geometric_stiffness })
+fn model(blade: &Blade, projection: Projection, m: &ModelArgs) -> Result<FfrModel, String> {
+    let mut fm = FfrModel::new(blade, ModelOptions { projection, geometric_stiffness: m.geometric_stiffness });
+    if let Some(path) = &m.aero_load {
+        let loads = read_aero_load(path, blade.aero.stations.len())?;
+        let aero = AeroModel::new(&fm, &blade.aero);
+        fm.set_steady_loads(&aero, loads).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(fm)
 }
 
 /// The CSV of one or more Campbell diagrams (one row per speed and line).
@@ -236,7 +280,7 @@ fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_pa
     };
     let mut results = Vec::new();
     for p in &projections {
-        let fm = model(&blade, *p, m.geometric_stiffness);
+        let fm = model(&blade, *p, m)?;
         let c = campbell(&fm, &blade.rotor, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
         results.push((*p, c));
     }
@@ -258,7 +302,7 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
         Some(r) => return Err(format!("--rpm {r}: must be a non-negative number")),
         None => blade.rotor.nominal_speed,
     };
-    let fm = model(&blade, m.inertial_loads, m.geometric_stiffness);
+    let fm = model(&blade, m.inertial_loads, m)?;
     let modes = modes_at(&fm, &steady_rotation(&blade.rotor, speed), m.modes).map_err(|e| e.to_string())?;
     let labels = label_modes(&modes);
     println!("{}", blade.name);
@@ -276,7 +320,7 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
 
 fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
     let blade = blade_or_default(path.map(|p| p.as_path())).map_err(|e| e.to_string())?;
-    let fm = model(&blade, Projection::Complemented, GeometricStiffness::Full);
+    let fm = FfrModel::new(&blade, ModelOptions::default());
     println!("{}: valid", blade.name);
     println!("  length {:.4} m along the axis, {} stations, {} point masses", fm.mesh.length, blade.stations.len(), blade.point_masses.len());
     println!("  mass {:.4} kg, first moment about the root {:.4} kg·m", fm.total_mass, fm.first_moment.x);

@@ -110,6 +110,9 @@ pub struct FfrModel {
     pub node_mass: Vec<f64>,
     pub node_polar: Vec<f64>,
     pub(crate) samples: Vec<MassSample>,
+    /// Steady station loads the analyses linearise about, packed [f₁; m₁; …] (N/m, N·m/m;
+    /// empty: none), with `inv.k_load` their geometric stiffness ([`FfrModel::set_steady_loads`]).
+    pub steady_loads: Vec<f64>,
 }
 
 impl FfrModel {
@@ -154,6 +157,7 @@ impl FfrModel {
             node_mass: vec![0.0; nn],
             node_polar: vec![0.0; nn],
             samples: Vec::new(),
+            steady_loads: Vec::new(),
         };
         model.collect_samples(blade);
         model.assemble_inertia(proj);
@@ -440,9 +444,16 @@ impl FfrModel {
         }
     }
 
-    /// K = K_s + K_geo + K_in for the motion ([`Invariants::stiffness_into`]).
+    /// K = K_s + K_geo + K_in for the motion ([`Invariants::stiffness_into`]), plus the
+    /// geometric stiffness of the steady station loads where they are set.
     pub fn stiffness(&self, motion: &HubMotion) -> Band {
-        self.inv.stiffness(motion)
+        let k = self.inv.stiffness(motion);
+        if self.steady_loads.is_empty() {
+            return k;
+        }
+        let mut out = k.clone();
+        self.inv.add_load_stiffness(&k, self.steady_loads.iter().copied(), &mut out);
+        out
     }
 
     /// G(ω) = 2 ∫ρ Sᵀ ω̃ S dV (skew-symmetric).

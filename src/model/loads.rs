@@ -26,9 +26,8 @@ pub(crate) struct LoadPoint {
     pub(crate) offset: Vector3<f64>,
     /// Interpolation: (station, weight × quadrature weight) pairs.
     pub(crate) stations: [(usize, f64); 2],
-    /// Element and arc length (m) of the point.
+    /// Element of the point.
     pub(crate) element: usize,
-    pub(crate) s: f64,
 }
 
 /// Output rows for one station.
@@ -94,7 +93,7 @@ impl AeroModel {
                     let o = offset_at(layout, s);
                     let offset = o[0] * fr.column(1) + o[1] * fr.column(2);
                     let h = hat(layout, s);
-                    points.push(LoadPoint { map, shape, point: el.point(sig) + offset, offset, stations: [(h[0].0, h[0].1 * weight), (h[1].0, h[1].1 * weight)], element: e, s });
+                    points.push(LoadPoint { map, shape, point: el.point(sig) + offset, offset, stations: [(h[0].0, h[0].1 * weight), (h[1].0, h[1].1 * weight)], element: e });
                 }
             }
         }
@@ -231,22 +230,48 @@ impl AeroModel {
                 }
                 suffix[e] = (w, wp);
             }
+            // the element's own part outboard of each σ_g, integrated exactly (split at the
+            // stations, 4 Gauss points per piece)
+            let own: Vec<[(f64, Vector3<f64>); 4]> = model
+                .mesh
+                .elements
+                .iter()
+                .map(|el| {
+                    GAUSS.map(|(sigma, _)| {
+                        let s0 = el.arc(sigma);
+                        let mut cuts = vec![s0];
+                        cuts.extend(self.layout.stations.iter().map(|x| x.s).filter(|&s| s > s0 && s < el.s[1]));
+                        cuts.push(el.s[1]);
+                        let (mut w, mut wp) = (0.0, Vector3::zeros());
+                        for piece in cuts.windows(2) {
+                            for (gs, gw) in GAUSS {
+                                let s = piece[0] + gs * (piece[1] - piece[0]);
+                                let sig = (s - el.s[0]) / (el.s[1] - el.s[0]);
+                                let h: f64 = hat(&self.layout, s).iter().filter(|(st, _)| *st == j).map(|(_, v)| *v).sum();
+                                if h == 0.0 {
+                                    continue;
+                                }
+                                let fr = el.frame(model.mesh.section_at(s).twist);
+                                let o = offset_at(&self.layout, s);
+                                let point = el.point(sig) + o[0] * fr.column(1) + o[1] * fr.column(2);
+                                let pw = h * gw * (piece[1] - piece[0]) / (el.s[1] - el.s[0]) * el.length;
+                                w += pw;
+                                wp += pw * point;
+                            }
+                        }
+                        (w, wp)
+                    })
+                })
+                .collect();
             for c in 0..6 {
                 let mut k = Band::zeros(self.n, model.inv.k_s.kd());
                 let dir = Vector3::ith(c % 3, 1.0);
                 for e in 0..ne {
-                    let el = &model.mesh.elements[e];
                     let mut kg = model.element_geometric(e, &unit[e], components, |g| {
-                        let s_here = el.arc(GAUSS[g].0);
                         let (mut w, mut wp) = suffix[e + 1];
-                        for &i in &by_element[e] {
-                            let p = &self.points[i];
-                            if p.s > s_here {
-                                let pw = weight(p);
-                                w += pw;
-                                wp += pw * p.point;
-                            }
-                        }
+                        let (ow, owp) = own[e][g];
+                        w += ow;
+                        wp += owp;
                         if c < 3 {
                             (w * dir, wp.cross(&dir))
                         } else {
@@ -272,6 +297,25 @@ impl AeroModel {
             }
         }
         out
+    }
+}
+
+impl FfrModel {
+    /// Sets steady station loads (packed [f₁; m₁; …; f_N; m_N], N/m and N·m/m, root frame)
+    /// that the analyses linearise about: their steady stress enters the stiffness of every
+    /// speed ([`FfrModel::stiffness`]). Refused where the count does not fit `aero`.
+    pub fn set_steady_loads(&mut self, aero: &AeroModel, loads: Vec<f64>) -> Result<(), String> {
+        if loads.len() != 6 * aero.station_count() {
+            return Err(format!("{} load values for {} aero stations (6 each expected)", loads.len(), aero.station_count()));
+        }
+        if !loads.iter().all(|x| x.is_finite()) {
+            return Err("steady aero loads must be finite".into());
+        }
+        if self.inv.k_load.is_empty() && self.options.geometric_stiffness != super::ffr::GeometricStiffness::None {
+            self.inv.k_load = aero.load_stiffness(self, self.options.geometric_stiffness == super::ffr::GeometricStiffness::Full);
+        }
+        self.steady_loads = loads;
+        Ok(())
     }
 }
 
