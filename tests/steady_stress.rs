@@ -24,6 +24,11 @@ const GJ: f64 = 0.918807;
 const EA: f64 = 2.97052e6;
 
 fn strip(mass: f64, tip_mass: f64, elements: usize) -> Blade {
+    strip_with(mass, tip_mass, elements, EI_W, EI_S)
+}
+
+/// The strip with its flap and lag stiffness given.
+fn strip_with(mass: f64, tip_mass: f64, elements: usize, ei_flap: f64, ei_lag: f64) -> Blade {
     let sec = Section {
         mass,
         cg: [0.0, 0.0],
@@ -31,8 +36,8 @@ fn strip(mass: f64, tip_mass: f64, elements: usize) -> Blade {
         m_etaeta: 2.32649e-8 * mass / 0.109027,
         m_xieta: 0.0,
         ea: EA,
-        ei_flap: EI_W,
-        ei_lag: EI_S,
+        ei_flap,
+        ei_lag,
         ei_flap_lag: 0.0,
         gj: GJ,
         sc: [0.0, 0.0],
@@ -64,6 +69,17 @@ fn cantilever_tip_load_buckles_at_prandtl() {
     let tip = 1.0; // kg: the unit field puts 1 N on it
     let model = FfrModel::new(&strip(1e-7, tip, 40), ModelOptions::default());
     let p_cr = critical_factor(&model, CHORDWISE).unwrap() * tip;
+    let expected = 4.013 * (EI_W * GJ).sqrt() / (L * L);
+    assert!(rel(p_cr, expected) < 0.01, "P_cr = {p_cr} N, Prandtl {expected} N");
+}
+
+#[test]
+fn a_strip_stiff_in_flap_buckles_into_the_lag_plane_at_prandtl() {
+    // the same strip turned by 90° about its axis: stiff in flap, weak in lag, the tip load
+    // flapwise: the flap moment M₂ and shear V₃ couple lag and torsion
+    let tip = 1.0;
+    let model = FfrModel::new(&strip_with(1e-7, tip, 40, EI_S, EI_W), ModelOptions::default());
+    let p_cr = critical_factor(&model, 2).unwrap() * tip;
     let expected = 4.013 * (EI_W * GJ).sqrt() / (L * L);
     assert!(rel(p_cr, expected) < 0.01, "P_cr = {p_cr} N, Prandtl {expected} N");
 }
