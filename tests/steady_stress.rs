@@ -198,3 +198,28 @@ fn steady_station_loads_enter_the_modes() {
     // and a wrong count is refused
     assert!(model.set_steady_loads(&aero, vec![0.0; 5]).is_err());
 }
+
+#[test]
+fn the_weighted_sum_of_the_basis_equals_a_direct_assembly() {
+    // K_geo of a hub motion as Σ cₖ K_geo,k (what every evaluation uses) against the same
+    // field assembled directly, at a motion with every component non-zero
+    let mut blade = ffr_blade::io::default_blade();
+    blade.discretisation = Discretisation::Uniform(16);
+    let model = FfrModel::new(&blade, ModelOptions::default());
+    let motion = HubMotion {
+        omega: Vector3::new(3.1, -1.7, 44.4),
+        omega_dot: Vector3::new(-20.0, 11.0, 35.0),
+        acc: Vector3::new(-700.0, 42.0, -13.0),
+        gravity: Vector3::new(0.0, 5.5, -8.0),
+    };
+    let field = motion.field();
+    let mut sum = model.inv.k_geo[0].clone();
+    sum.scale(0.0);
+    for (c, k) in field.coefficients().iter().zip(&model.inv.k_geo) {
+        sum.axpy(*c, k);
+    }
+    let direct = model.geometric_of_field(&field);
+    let (a, b) = (sum.to_dense(), direct.to_dense());
+    let scale = b.norm_max();
+    assert!(scale > 0.0 && (&a - &b).norm_max() <= 1e-10 * scale, "basis sum and direct assembly differ by {}", (&a - &b).norm_max() / scale);
+}

@@ -355,11 +355,26 @@ impl FfrModel {
         kg
     }
 
-    /// K_geo,k of the 12 basis fields: the geometric stiffness of the steady stress
-    /// resultants the field's body forces put on the blade (all six with `full`, the axial
-    /// force alone otherwise), plus K_θ of the offset mass particles.
+    /// K_geo,k of the 12 basis fields.
     fn assemble_geometric(&mut self, proj: Projection, full: bool) {
+        let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();
+        self.inv.k_geo = self.geometric_of_fields(&basis, proj, full);
+    }
+
+    /// The geometric stiffness of one body-force field assembled directly (not as a weighted
+    /// sum of the basis matrices): what tests hold the invariant form against.
+    pub fn geometric_of_field(&self, f: &Field) -> Band {
+        let full = self.options.geometric_stiffness == GeometricStiffness::Full;
+        let mut k = self.geometric_of_fields(std::slice::from_ref(f), self.options.projection, full);
+        k.pop().unwrap_or_else(|| Band::zeros(self.n, KD))
+    }
+
+    /// The geometric stiffness of the steady stress resultants each field's body forces put
+    /// on the blade (all six with `full`, the axial force alone otherwise), plus K_θ of the
+    /// offset mass particles; one band matrix per field.
+    fn geometric_of_fields(&self, fields: &[Field], proj: Projection, full: bool) -> Vec<Band> {
         let ne = self.mesh.elements.len();
+        let mut out: Vec<Band> = fields.iter().map(|_| Band::zeros(self.n, KD)).collect();
         // Field-independent geometry, computed once for the 12 basis fields: per element and
         // resultant sampling point σ_g, the mass points of the element's own part outboard of
         // σ_g, [σ_g, 1], with their quadrature weights; the unit-resultant matrices; per
@@ -386,8 +401,8 @@ impl FfrModel {
             let force = w * mp.body_force(f);
             (force, mp.r.cross(&force) + w * mp.body_moment(f))
         };
-        for k in 0..N_FIELD_BASIS {
-            let f = Field::basis(k);
+        for (k, f) in fields.iter().enumerate() {
+            let f = *f;
             // load of each element's distributed mass, and of the point masses
             let mut per_el = vec![(Vector3::zeros(), Vector3::zeros()); ne];
             let mut pm_loads = Vec::new();
@@ -439,9 +454,10 @@ impl FfrModel {
                     }
                 }
                 let map = self.map(e);
-                Self::scatter(&mut self.inv.k_geo[k], &map, &kg);
+                Self::scatter(&mut out[k], &map, &kg);
             }
         }
+        out
     }
 
     /// K = K_s + K_geo + K_in for the motion ([`Invariants::stiffness_into`]), plus the
