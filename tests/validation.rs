@@ -4,6 +4,7 @@
 mod common;
 use common::fixture;
 use ffr_blade::io::{bmodes, toml_blade, BladeFileError};
+use ffr_blade::model::{steady_rotation, FfrModel, ModelOptions};
 
 const GOOD: &str = r#"
 name = "test blade"
@@ -166,7 +167,33 @@ fn point_mass_rules() {
     check(&err(&pm("s = 5.0\nmass = 1.0")), &["point_mass[0].s", "on the blade"]);
     check(&err(&pm("s = 3.0\nmass = 0.0")), &["point_mass[0].mass", "positive"]);
     check(&err(&pm("s = 3.0\nmass = 1.0\noffset = [0.0, 2.0, 0.0]")), &["point_mass[0].offset"]);
-    check(&err(&pm("s = 3.0\nmass = 1.0\ninertia = [1.0, 1.0, 5.0, 0.0, 0.0, 0.0]")), &["point_mass[0].inertia", "triangle"]);
+    // a negative principal moment makes the mass matrix indefinite: refused
+    check(&err(&pm("s = 3.0\nmass = 1.0\ninertia = [1.0, 1.0, -5.0, 0.0, 0.0, 0.0]")), &["point_mass[0].inertia", "non-negative"]);
+    // moments no rigid body has (1 + 1 < 5) keep M positive definite, as BModes and pyBModes
+    // accept them: accepted, with a warning naming the file, the line and the rule
+    let text = pm("s = 3.0\nmass = 1.0\ninertia = [1.0, 1.0, 5.0, 0.0, 0.0, 0.0]");
+    let blade = toml_blade::parse(&text, FILE).expect("accepted with a warning");
+    let path = std::env::temp_dir().join(format!("ffr-blade-triangle-{}.toml", std::process::id()));
+    std::fs::write(&path, &text).unwrap();
+    let source = ffr_blade::io::BladeSource::read(&path).unwrap();
+    let warnings = source.warnings(&blade);
+    let line = text.lines().position(|l| l.starts_with("[[point_mass]]")).unwrap() + 1;
+    assert!(warnings.len() == 1 && warnings[0].contains(&format!(":{line}: warning")) && warnings[0].contains("triangle inequality"), "{warnings:?}");
+}
+
+#[test]
+fn a_bmodes_tip_mass_that_breaks_the_triangle_inequality_is_accepted_with_a_warning() {
+    // the BModes certification deck's 40 kg tip mass (Ixx = 10, Iyy = 1.75, Izz = 2.5 kg·m²:
+    // 10 > 1.75 + 2.5) on the rotating uniform blade
+    let deck = common::fixture("bmodes_tip_mass/tip_mass_blade.bmi");
+    let (blade, warnings) = ffr_blade::io::blade_or_default_with_warnings(Some(&deck)).expect("accepted");
+    assert_eq!(blade.point_masses.len(), 1);
+    let bmi = std::fs::read_to_string(&deck).unwrap();
+    let line = bmi.lines().position(|l| l.contains("ixx_tip")).unwrap() + 1;
+    assert!(warnings.len() == 1 && warnings[0].contains(&format!("tip_mass_blade.bmi:{line}: warning")) && warnings[0].contains("triangle inequality"), "{warnings:?}");
+    // and the model is sound: M positive definite, modes found
+    let model = FfrModel::new(&blade, ModelOptions::default());
+    assert!(ffr_blade::analysis::modal::modes_at(&model, &steady_rotation(&blade.rotor, 6.0), 6).is_ok());
 }
 
 #[test]

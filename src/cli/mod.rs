@@ -3,7 +3,7 @@
 mod plot;
 pub mod simulate;
 
-use crate::io::blade_or_default;
+use crate::io::blade_or_default_with_warnings;
 use crate::analysis::campbell::{campbell, label_modes, Campbell};
 use crate::analysis::modal::modes_at;
 use crate::model::loads::AeroModel;
@@ -181,8 +181,17 @@ pub fn parse_rpm_range(s: &str) -> Result<Vec<f64>, String> {
     Ok((0..n).map(|i| rad_per_s(if n == 1 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 })).collect())
 }
 
+/// Reads a blade file (or the embedded blade) and reports its warnings on stderr.
+fn read_blade(path: Option<&std::path::Path>) -> Result<Blade, String> {
+    let (blade, warnings) = blade_or_default_with_warnings(path).map_err(|e| e.to_string())?;
+    for w in warnings {
+        eprintln!("{w}");
+    }
+    Ok(blade)
+}
+
 fn load(args: &ModelArgs) -> Result<Blade, String> {
-    let mut blade = blade_or_default(args.blade.as_deref()).map_err(|e| e.to_string())?;
+    let mut blade = read_blade(args.blade.as_deref())?;
     if let Some(n) = args.elements {
         blade.discretisation = Discretisation::Uniform(n);
         let v = blade.validate();
@@ -319,7 +328,7 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
 }
 
 fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
-    let blade = blade_or_default(path.map(|p| p.as_path())).map_err(|e| e.to_string())?;
+    let blade = read_blade(path.map(|p| p.as_path()))?;
     let fm = FfrModel::new(&blade, ModelOptions::default());
     println!("{}: valid", blade.name);
     println!("  length {:.4} m along the axis, {} stations, {} point masses", fm.mesh.length, blade.stations.len(), blade.point_masses.len());
@@ -330,7 +339,7 @@ fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
 }
 
 fn run_simulate(path: Option<&PathBuf>, s: &simulate::Settings, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>) -> Result<(), String> {
-    let blade = blade_or_default(path.map(|p| p.as_path())).map_err(|e| e.to_string())?;
+    let blade = read_blade(path.map(|p| p.as_path()))?;
     let steps = (s.duration / s.dt).round() as u64;
     let bar = if steps > 20_000 && std::io::IsTerminal::is_terminal(&std::io::stderr()) {
         let b = indicatif::ProgressBar::new(1000);
@@ -377,7 +386,10 @@ pub fn run() -> ExitCode {
                 eprintln!("error: --stations must be between 1 and {}", crate::model::blade::MAX_AERO_STATIONS);
                 return ExitCode::FAILURE;
             }
-            crate::fmi::package::package(&crate::fmi::package::PackageSpec { blade: blade.as_deref(), stations: *stations, binary: &bin, out }).map(|guid| {
+            crate::fmi::package::package(&crate::fmi::package::PackageSpec { blade: blade.as_deref(), stations: *stations, binary: &bin, out }).map(|(guid, warnings)| {
+                for w in warnings {
+                    eprintln!("{w}");
+                }
                 println!("{} (GUID {guid})", out.display());
             })
         }

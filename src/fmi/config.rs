@@ -26,6 +26,8 @@ struct ConfigToml {
 pub struct FmuBlade {
     pub blade: Blade,
     pub guid: String,
+    /// What the blade file accepts but the host should be told (logged at instantiation).
+    pub warnings: Vec<String>,
 }
 
 /// fmu.toml for a blade file (`None`: embedded) and an optional station count.
@@ -84,7 +86,7 @@ pub fn embedded(stations: Option<usize>) -> Result<FmuBlade, String> {
     let mut blade = crate::io::default_blade();
     apply_stations(&mut blade, stations);
     check(&blade)?;
-    Ok(FmuBlade { guid: guid(&cfg, &[DEFAULT_BLADE_TOML.as_bytes()]), blade })
+    Ok(FmuBlade { guid: guid(&cfg, &[DEFAULT_BLADE_TOML.as_bytes()]), blade, warnings: Vec::new() })
 }
 
 fn check(blade: &Blade) -> Result<(), String> {
@@ -127,10 +129,11 @@ pub fn load(resources: Option<&Path>) -> Result<FmuBlade, String> {
     }
     let source = BladeSource::read_with_section(&blade_path, section_name).map_err(|e| e.to_string())?;
     let mut blade = source.parse().map_err(|e| e.to_string())?;
+    let warnings = source.warnings(&blade);
     let files: Vec<&[u8]> = source.files().map(|f| f.bytes.as_slice()).collect();
     apply_stations(&mut blade, cfg.stations);
     check(&blade)?;
-    Ok(FmuBlade { guid: guid(&text, &files), blade })
+    Ok(FmuBlade { guid: guid(&text, &files), blade, warnings })
 }
 
 /// Turns an FMI resource location (a file URI, or a plain path) into a directory path.

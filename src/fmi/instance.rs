@@ -69,6 +69,9 @@ impl Instance {
             fmu,
         };
         inst.debug(&format!("instantiated {} ({} aero stations, GUID {})", inst.fmu.blade.name, ns, inst.fmu.guid));
+        for w in &inst.fmu.warnings {
+            inst.log(Status::Warning, &format!("fmi2Instantiate: {w}"));
+        }
         Ok(inst)
     }
 

@@ -27,8 +27,9 @@ pub fn default_binary() -> Option<PathBuf> {
     [dir.join(&name), dir.join("deps").join(&name), dir.join("..").join(&name)].into_iter().find(|p| p.exists())
 }
 
-/// Writes the FMU; returns its GUID.
-pub fn package(spec: &PackageSpec) -> Result<String, String> {
+/// Writes the FMU; returns its GUID and what the blade file accepts but a user should be
+/// told (warnings, `file:line: warning: …`).
+pub fn package(spec: &PackageSpec) -> Result<(String, Vec<String>), String> {
     // files that go to resources/ (name, bytes) and the fmu.toml naming them
     let source = spec.blade.map(BladeSource::read).transpose().map_err(|e| e.to_string())?;
     let files: Vec<(String, Vec<u8>)> = source.iter().flat_map(|s| s.files()).map(|f| (f.name.clone(), f.bytes.clone())).collect();
@@ -81,5 +82,5 @@ pub fn package(spec: &PackageSpec) -> Result<String, String> {
     }
     add("documentation/index.html", doc.as_bytes())?;
     z.finish().map_err(|e| e.to_string())?;
-    Ok(loaded.guid)
+    Ok((loaded.guid, loaded.warnings))
 }

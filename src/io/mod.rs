@@ -79,8 +79,19 @@ pub fn default_blade() -> Blade {
 
 /// Loads `path` when given, else the embedded default blade.
 pub fn blade_or_default(path: Option<&Path>) -> Result<Blade, BladeFileError> {
+    blade_or_default_with_warnings(path).map(|(b, _)| b)
+}
+
+/// As [`blade_or_default`], with what the file accepts but a reader should be told
+/// (`file:line: warning: …`, [`BladeSource::warnings`]).
+pub fn blade_or_default_with_warnings(path: Option<&Path>) -> Result<(Blade, Vec<String>), BladeFileError> {
     match path {
-        Some(p) => load_blade(p),
-        None => Ok(default_blade()),
+        Some(p) => {
+            let source = BladeSource::read(p)?;
+            let blade = source.parse()?;
+            let warnings = source.warnings(&blade);
+            Ok((blade, warnings))
+        }
+        None => Ok((default_blade(), Vec::new())),
     }
 }

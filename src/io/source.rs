@@ -101,6 +101,30 @@ impl BladeSource {
         std::iter::once(&self.main).chain(self.section.as_ref())
     }
 
+    /// What the blade's file accepts but a reader should be told, as `file:line: warning: …`
+    /// (the line of the tip-mass inertia in a BModes deck, of the `[[point_mass]]` table in
+    /// TOML).
+    pub fn warnings(&self, blade: &Blade) -> Vec<String> {
+        let text = String::from_utf8_lossy(&self.main.bytes);
+        blade
+            .warnings()
+            .iter()
+            .map(|w| {
+                let line = match self.kind {
+                    BladeKind::BModes => text.lines().position(|l| l.contains("ixx_tip")),
+                    BladeKind::Toml => {
+                        let k: usize = w.field.trim_start_matches("point_mass[").split(']').next().and_then(|x| x.parse().ok()).unwrap_or(0);
+                        text.lines().enumerate().filter(|(_, l)| l.trim_start().starts_with("[[point_mass]]")).nth(k).map(|(i, _)| i)
+                    }
+                };
+                match line {
+                    Some(i) => format!("{}:{}: warning: {w}", self.main.shown, i + 1),
+                    None => format!("{}: warning: {w}", self.main.shown),
+                }
+            })
+            .collect()
+    }
+
     /// The validated blade, or every problem found with its file and line.
     pub fn parse(&self) -> Result<Blade, BladeFileError> {
         match self.kind {

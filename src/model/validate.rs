@@ -1,5 +1,8 @@
 //! The physical rules a blade must satisfy: [`Blade::validate`] lists every one it breaks,
 //! each with the station and field, so that a blade file's reader can name the line.
+//! [`Blade::warnings`] lists what is accepted but unusual (a tip-mass inertia that breaks the
+//! triangle inequality of a rigid body, as BModes decks allow, keeps the mass matrix
+//! positive definite).
 
 use super::blade::*;
 
@@ -26,7 +29,18 @@ impl std::fmt::Display for Violation {
 impl Blade {
     /// Checks every physical rule. Returns all violations found, empty when the blade is valid.
     pub fn validate(&self) -> Vec<Violation> {
+        self.check().0
+    }
+
+    /// What is accepted but breaks a rule of rigid bodies: a reader reports these as warnings.
+    pub fn warnings(&self) -> Vec<Violation> {
+        self.check().1
+    }
+
+    /// (violations, warnings).
+    fn check(&self) -> (Vec<Violation>, Vec<Violation>) {
         let mut v = Vec::new();
+        let mut warn = Vec::new();
         let mut bad = |station: Option<usize>, field: &str, rule: String| {
             v.push(Violation { station, field: field.to_string(), rule })
         };
@@ -215,11 +229,20 @@ impl Blade {
                 let e = nalgebra::SymmetricEigen::new(i).eigenvalues;
                 let (a, b, cc) = (e[0], e[1], e[2]);
                 let tol = 1e-12 * (a.abs() + b.abs() + cc.abs());
-                if a < -tol || b < -tol || cc < -tol || a + b < cc - tol || b + cc < a - tol || a + cc < b - tol {
-                    bad(None, &f("inertia"), "principal moments must be non-negative and satisfy the triangle inequality".into());
+                if a < -tol || b < -tol || cc < -tol {
+                    // a negative principal moment makes the mass matrix indefinite
+                    bad(None, &f("inertia"), format!("principal moments must be non-negative, got {a}, {b}, {cc} kg·m²"));
+                } else if a + b < cc - tol || b + cc < a - tol || a + cc < b - tol {
+                    // no rigid body has these moments, but the mass matrix stays positive
+                    // definite (its rotational block is the tensor itself): accepted, reported
+                    warn.push(Violation {
+                        station: None,
+                        field: f("inertia"),
+                        rule: format!("principal moments {a}, {b}, {cc} kg·m² break the triangle inequality of a rigid body (accepted: the mass matrix stays positive definite)"),
+                    });
                 }
             }
         }
-        v
+        (v, warn)
     }
 }
