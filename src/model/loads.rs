@@ -216,6 +216,38 @@ impl AeroModel {
         for (i, p) in self.points.iter().enumerate() {
             by_element[p.element].push(i);
         }
+        // per element and σ_g, the load points of its own part outboard of σ_g, integrated
+        // exactly (split at the stations, 4 Gauss points per piece): (station, weight, point)
+        let own_parts: Vec<[Vec<(usize, f64, Vector3<f64>)>; 4]> = model
+            .mesh
+            .elements
+            .iter()
+            .map(|el| {
+                GAUSS.map(|(sigma, _)| {
+                    let s0 = el.arc(sigma);
+                    let mut cuts = vec![s0];
+                    cuts.extend(self.layout.stations.iter().map(|x| x.s).filter(|&s| s > s0 && s < el.s[1]));
+                    cuts.push(el.s[1]);
+                    let mut list = Vec::new();
+                    for piece in cuts.windows(2) {
+                        for (gs, gw) in GAUSS {
+                            let s = piece[0] + gs * (piece[1] - piece[0]);
+                            let sig = (s - el.s[0]) / (el.s[1] - el.s[0]);
+                            let fr = el.frame(model.mesh.section_at(s).twist);
+                            let o = offset_at(&self.layout, s);
+                            let point = el.point(sig) + o[0] * fr.column(1) + o[1] * fr.column(2);
+                            let w = gw * (piece[1] - piece[0]) / (el.s[1] - el.s[0]) * el.length;
+                            for (st, h) in hat(&self.layout, s) {
+                                if h != 0.0 {
+                                    list.push((st, h * w, point));
+                                }
+                            }
+                        }
+                    }
+                    list
+                })
+            })
+            .collect();
         for j in 0..ns {
             // per element, Σ w and Σ w P of station j's load points, then the suffix sums
             let weight = |p: &LoadPoint| p.stations.iter().filter(|(st, _)| *st == j).map(|(_, w)| *w).sum::<f64>();
@@ -230,36 +262,12 @@ impl AeroModel {
                 }
                 suffix[e] = (w, wp);
             }
-            // the element's own part outboard of each σ_g, integrated exactly (split at the
-            // stations, 4 Gauss points per piece)
-            let own: Vec<[(f64, Vector3<f64>); 4]> = model
-                .mesh
-                .elements
+            // the element's own part outboard of each σ_g for station j
+            let own: Vec<[(f64, Vector3<f64>); 4]> = own_parts
                 .iter()
-                .map(|el| {
-                    GAUSS.map(|(sigma, _)| {
-                        let s0 = el.arc(sigma);
-                        let mut cuts = vec![s0];
-                        cuts.extend(self.layout.stations.iter().map(|x| x.s).filter(|&s| s > s0 && s < el.s[1]));
-                        cuts.push(el.s[1]);
-                        let (mut w, mut wp) = (0.0, Vector3::zeros());
-                        for piece in cuts.windows(2) {
-                            for (gs, gw) in GAUSS {
-                                let s = piece[0] + gs * (piece[1] - piece[0]);
-                                let sig = (s - el.s[0]) / (el.s[1] - el.s[0]);
-                                let h: f64 = hat(&self.layout, s).iter().filter(|(st, _)| *st == j).map(|(_, v)| *v).sum();
-                                if h == 0.0 {
-                                    continue;
-                                }
-                                let fr = el.frame(model.mesh.section_at(s).twist);
-                                let o = offset_at(&self.layout, s);
-                                let point = el.point(sig) + o[0] * fr.column(1) + o[1] * fr.column(2);
-                                let pw = h * gw * (piece[1] - piece[0]) / (el.s[1] - el.s[0]) * el.length;
-                                w += pw;
-                                wp += pw * point;
-                            }
-                        }
-                        (w, wp)
+                .map(|parts| {
+                    parts.each_ref().map(|list| {
+                        list.iter().filter(|(st, _, _)| *st == j).fold((0.0, Vector3::zeros()), |(w, wp), (_, pw, p)| (w + *pw, wp + *pw * p))
                     })
                 })
                 .collect();

@@ -28,19 +28,35 @@ pub struct Reduction {
 }
 
 /// N × N projection Φᵀ A Φ of a band matrix.
-fn project_band(a: &Band, phi: &[f64], n: usize, m: usize) -> Dense {
-    let mut out = Dense::zeros(m);
-    let mut col = vec![0.0; n];
-    let mut acol = vec![0.0; n];
-    for j in 0..m {
-        col.copy_from_slice(&phi[j * n..(j + 1) * n]);
-        a.mul_vec(&col, &mut acol);
-        for i in 0..m {
-            let v: f64 = phi[i * n..(i + 1) * n].iter().zip(&acol).map(|(x, y)| x * y).sum();
-            out.set(i, j, v);
-        }
+/// The basis Φ (n × m, column by column) in the layouts the projections use: row by row for
+/// the band products of all columns at once, and as a faer matrix for Φᵀ (A Φ).
+struct Basis<'a> {
+    n: usize,
+    m: usize,
+    rows: Vec<f64>,
+    mat: faer::MatRef<'a, f64>,
+}
+
+impl<'a> Basis<'a> {
+    fn new(phi: &'a [f64], n: usize, m: usize) -> Basis<'a> {
+        let rows = (0..n * m).map(|k| phi[(k % m) * n + k / m]).collect();
+        Basis { n, m, rows, mat: faer::MatRef::from_column_major_slice(phi, n, m) }
     }
-    out
+
+    /// Φᵀ A Φ of a band matrix (m × m).
+    fn project(&self, a: &Band) -> Dense {
+        let (n, m) = (self.n, self.m);
+        let mut ap = vec![0.0; n * m];
+        a.mul_rows(&self.rows, &mut ap, m, false);
+        let p = self.mat.transpose() * faer::MatRef::from_row_major_slice(&ap, n, m);
+        let mut out = Dense::zeros(m);
+        for i in 0..m {
+            for j in 0..m {
+                out.set(i, j, p[(i, j)]);
+            }
+        }
+        out
+    }
 }
 
 impl Reduction {
@@ -99,13 +115,14 @@ impl Reduction {
         }
         let coords = phi.len() / n;
         let psi = faer::MatRef::from_column_major_slice(&phi, n, coords).to_owned();
+        let projector = Basis::new(&phi, n, coords);
         let inv = model.inv.map(
-            |a| project_band(a, &phi, n, coords),
+            |a| projector.project(a),
             |v| project_rows(v, n, &phi, coords),
             |d| match d {
                 Damping::None => Damping::None,
                 Damping::Unavailable(why) => Damping::Unavailable(why.clone()),
-                Damping::Matrix(b) => Damping::Matrix(project_band(b, &phi, n, coords)),
+                Damping::Matrix(b) => Damping::Matrix(projector.project(b)),
                 Damping::LowRank(l) => {
                     let p = l.project(psi.as_ref());
                     let mut out = Dense::zeros(coords);
