@@ -110,17 +110,6 @@ impl Inputs {
         }
     }
 
-    /// The packed name of index `index`, for messages.
-    pub fn name(index: usize) -> String {
-        const HUB: [&str; 4] = ["hub.omega", "hub.omega_dot", "hub.acc", "hub.gravity"];
-        if index < HUB_INPUTS {
-            format!("{}[{}]", HUB[index / 3], index % 3 + 1)
-        } else {
-            let (j, k) = ((index - HUB_INPUTS) / STATION_INPUTS, (index - HUB_INPUTS) % STATION_INPUTS);
-            format!("aero[{}].{}[{}]", j + 1, if k < 3 { "force" } else { "moment" }, k % 3 + 1)
-        }
-    }
-
     /// Refuses non-finite hub motion or loads; the error names the first input at fault.
     pub fn check(&self) -> Result<(), String> {
         let m = &self.motion;
