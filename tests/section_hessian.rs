@@ -3,7 +3,9 @@
 //! potential V = Σₖ mₖ (½ xₖᵀ Ã xₖ − β·xₖ), xₖ = r + δr + R(θ) uₖ, with respect to the axis
 //! point's displacement δr and the section rotation θ, computed by finite differences, must
 //! equal the model's W(Ã) + diag(0, K_θ) (docs/theory.md §3, §6). This is where the
-//! propeller moment comes from.
+//! propeller moment comes from. The same about a point o of the section other than the
+//! reference-axis point (the elastic line's, §6.1): with xₖ = r + o + δr_o + R(θ)(uₖ − o) the
+//! Hessian in (δr_o, θ) is Tᵀ W T + diag(0, K_θ(o)), T the linear change δr = δr_o + õ θ (to first order).
 
 use ffr_blade::linalg::tilde;
 use ffr_blade::model::hub::Field;
@@ -24,49 +26,55 @@ fn section_stiffness_equals_the_hessian_of_the_exact_potential() {
     let j = particles.iter().map(|p| p.0 * p.1 * p.1.transpose()).sum::<Matrix3<f64>>();
     let r = Vector3::new(20.0, 0.5, -0.3);
     let mp = MassPoint { r, m, c, j };
-    let potential = |x: &Vector6<f64>| -> f64 {
-        let dr = Vector3::new(x[0], x[1], x[2]);
-        let th = Vector3::new(x[3], x[4], x[5]);
-        let rot = Rotation3::new(th);
-        particles
-            .iter()
-            .map(|(mk, u)| {
-                let p = r + dr + rot * u;
-                mk * (0.5 * p.dot(&(field.a * p)) - field.beta.dot(&p))
-            })
-            .sum()
-    };
-    let h = 1e-4;
-    let mut hess = Matrix6::zeros();
-    for a in 0..6 {
-        for b in 0..6 {
-            let mut x = Vector6::zeros();
-            let f = |da: f64, db: f64, x: &mut Vector6<f64>| {
-                x.fill(0.0);
-                x[a] += da;
-                x[b] += db;
-                potential(x)
-            };
-            hess[(a, b)] = (f(h, h, &mut x) - f(h, -h, &mut x) - f(-h, h, &mut x) + f(-h, -h, &mut x)) / (4.0 * h * h);
+    for o in [Vector3::zeros(), 0.4 * e2 - 0.07 * e3] {
+        let potential = |x: &Vector6<f64>| -> f64 {
+            let dr = Vector3::new(x[0], x[1], x[2]);
+            let th = Vector3::new(x[3], x[4], x[5]);
+            let rot = Rotation3::new(th);
+            particles
+                .iter()
+                .map(|(mk, u)| {
+                    let p = r + o + dr + rot * (u - o);
+                    mk * (0.5 * p.dot(&(field.a * p)) - field.beta.dot(&p))
+                })
+                .sum()
+        };
+        let h = 1e-4;
+        let mut hess = Matrix6::zeros();
+        for a in 0..6 {
+            for b in 0..6 {
+                let mut x = Vector6::zeros();
+                let f = |da: f64, db: f64, x: &mut Vector6<f64>| {
+                    x.fill(0.0);
+                    x[a] += da;
+                    x[b] += db;
+                    potential(x)
+                };
+                hess[(a, b)] = (f(h, h, &mut x) - f(h, -h, &mut x) - f(-h, h, &mut x) + f(-h, -h, &mut x)) / (4.0 * h * h);
+            }
+        }
+        let mut t = Matrix6::identity();
+        t.fixed_view_mut::<3, 3>(0, 3).copy_from(&tilde(&o));
+        let mut model = t.transpose() * mp.w(&field.a, Projection::Complemented) * t;
+        let kt = mp.k_theta(&field, &o);
+        for a in 0..3 {
+            for b in 0..3 {
+                model[(3 + a, 3 + b)] += kt[(a, b)];
+            }
+        }
+        // W(Ã) is symmetric for symmetric Ã; the finite-difference Hessian is symmetric by
+        // construction, so compare the symmetric part.
+        let sym = 0.5 * (model + model.transpose());
+        let scale = hess.abs().max();
+        for a in 0..6 {
+            for b in 0..6 {
+                assert!((hess[(a, b)] - sym[(a, b)]).abs() < 1e-5 * scale, "o = {o:?}, ({a}, {b}): exact {} vs model {}\n{hess}\n{sym}", hess[(a, b)], sym[(a, b)]);
+            }
+        }
+        if o == Vector3::zeros() {
+            // and the translational projection misses the rotational terms (the test can fail)
+            let t = mp.w(&field.a, Projection::Translational);
+            assert!((hess[(3, 3)] - t[(3, 3)]).abs() > 1e-2 * hess[(3, 3)].abs());
         }
     }
-    let mut model = mp.w(&field.a, Projection::Complemented);
-    let kt = mp.k_theta(&field);
-    for a in 0..3 {
-        for b in 0..3 {
-            model[(3 + a, 3 + b)] += kt[(a, b)];
-        }
-    }
-    // W(Ã) is symmetric for symmetric Ã; the finite-difference Hessian is symmetric by
-    // construction, so compare the symmetric part.
-    let sym = 0.5 * (model + model.transpose());
-    let scale = hess.abs().max();
-    for a in 0..6 {
-        for b in 0..6 {
-            assert!((hess[(a, b)] - sym[(a, b)]).abs() < 1e-5 * scale, "({a}, {b}): exact {} vs model {}\n{hess}\n{sym}", hess[(a, b)], sym[(a, b)]);
-        }
-    }
-    // and the translational projection misses the rotational terms (the test can fail)
-    let t = mp.w(&field.a, Projection::Translational);
-    assert!((hess[(3, 3)] - t[(3, 3)]).abs() > 1e-2 * hess[(3, 3)].abs());
 }

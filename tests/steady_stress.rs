@@ -84,6 +84,64 @@ fn a_strip_stiff_in_flap_buckles_into_the_lag_plane_at_prandtl() {
     assert!(rel(p_cr, expected) < 0.01, "P_cr = {p_cr} N, Prandtl {expected} N");
 }
 
+/// Prandtl's cantilever described differently: the returned model's P_cr along the
+/// chordwise direction `chord` (root frame) must be the same.
+fn prandtl_with(edit: impl Fn(&mut Blade), chord: Vector3<f64>) -> f64 {
+    let mut blade = strip(1e-7, 1.0, 40);
+    edit(&mut blade);
+    assert!(blade.validate().is_empty(), "{:?}", blade.validate());
+    let model = FfrModel::new(&blade, ModelOptions::default());
+    // the geometric stiffness of the unit field along `chord`: the weighted sum of the
+    // e_y and e_z basis matrices
+    let mut k = model.inv.k_geo[1].to_dense();
+    let kz = model.inv.k_geo[2].to_dense();
+    for i in 0..k.nrows() {
+        for j in 0..k.ncols() {
+            k[(i, j)] = chord.y * k[(i, j)] + chord.z * kz[(i, j)];
+        }
+    }
+    let (mu, _) = symmetric_eigen(&k, &model.inv.k_s.to_dense()).unwrap();
+    1.0 / mu.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+#[test]
+fn prandtl_does_not_depend_on_how_the_strip_is_turned_or_where_its_reference_axis_lies() {
+    let expected = 4.013 * (EI_W * GJ).sqrt() / (L * L);
+    let plain = prandtl_with(|_| {}, Vector3::y());
+    // the whole strip turned about its axis by 30° (structural twist, leading edge up), the
+    // load turned with it so that it stays in the stiff plane
+    let d = 30f64.to_radians();
+    let turned = prandtl_with(
+        |b| {
+            for st in &mut b.stations {
+                st.section.twist = d;
+            }
+        },
+        Vector3::new(0.0, d.cos(), d.sin()),
+    );
+    // the reference axis 5 % of the length below the strip: mass centre, shear centre,
+    // tension centre and the tip mass all offset flapwise by h, so the physical strip, its
+    // clamp and the load line are the same
+    let h = 0.05 * L;
+    let shifted = prandtl_with(
+        |b| {
+            for st in &mut b.stations {
+                st.section.cg = [0.0, h];
+                st.section.sc = [0.0, h];
+                st.section.tc = [0.0, h];
+                // the mass moments are about the reference axis (parallel axes)
+                st.section.m_etaeta += st.section.mass * h * h;
+            }
+            b.point_masses[0].offset = Vector3::new(0.0, 0.0, h);
+        },
+        Vector3::y(),
+    );
+    println!("P_cr plain {plain}, turned {turned}, shifted {shifted}, Prandtl {expected} N");
+    assert!(rel(plain, expected) < 0.01);
+    assert!(rel(turned, plain) < 1e-7, "turned strip: P_cr {turned} vs {plain}");
+    assert!(rel(shifted, plain) < 1e-6, "shifted reference axis: P_cr {shifted} vs {plain}");
+}
+
 #[test]
 fn cantilever_uniform_load_buckles_at_its_closed_form() {
     let m = 0.109027;

@@ -126,11 +126,17 @@ pub fn stiffness_local(l: f64, sections: &[SectionStiffness; 4], sc: [f64; 2]) -
         let b = strain_local(*s, l);
         k += (w * l) * b.transpose() * sec.d() * b;
     }
-    if sc != [0.0, 0.0] {
-        let t = rigid_link(sc);
-        k = t.transpose() * k * t;
+    on_elastic_line(&k, sc)
+}
+
+/// A matrix k written on the DOFs of a line at offset `sc` (element-frame ξ, η) from the
+/// reference axis, moved to the reference-axis nodes by rigid links: Tᵀ k T.
+pub fn on_elastic_line(k: &Mat12, sc: [f64; 2]) -> Mat12 {
+    if sc == [0.0, 0.0] {
+        return *k;
     }
-    k
+    let t = rigid_link(sc);
+    t.transpose() * k * t
 }
 
 /// u_sc = u + θ × r_s at each node, r_s = (0, ξ_s, η_s); rotations unchanged.

@@ -314,7 +314,10 @@ impl FfrModel {
         self.mesh
             .elements
             .iter()
-            .map(|el| {
+            .enumerate()
+            .map(|(e, el)| {
+                // the element's strains are those of its elastic (shear-centre) line
+                let o = el.frame0.transpose() * self.elastic_offset(e);
                 let tt: [f64; 4] = GAUSS.map(|(sig, _)| self.mesh.section_at(el.arc(sig)).tension_torsion);
                 (0..4 * components)
                     .map(|gc| {
@@ -326,7 +329,8 @@ impl FfrModel {
                             }
                             r
                         });
-                        element::matrix_global(&element::geometric_full_local(el.length, &res, &tt), &el.frame0)
+                        let local = element::on_elastic_line(&element::geometric_full_local(el.length, &res, &tt), [o.y, o.z]);
+                        element::matrix_global(&local, &el.frame0)
                     })
                     .collect()
             })
@@ -339,12 +343,13 @@ impl FfrModel {
     pub(crate) fn element_geometric(&self, e: usize, unit: &[element::Mat12], components: usize, outboard: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> element::Mat12 {
         let el = &self.mesh.elements[e];
         let r0t = el.frame0.transpose();
+        let offset = self.elastic_offset(e);
         let mut kg = element::Mat12::zeros();
         for (g, (sigma, _)) in GAUSS.iter().enumerate() {
             let (force, moment) = outboard(g);
-            // about the section's reference point, in the element frame
+            // about the section's elastic-line point, in the element frame
             let fl = r0t * force;
-            let ml = r0t * (moment - el.point(*sigma).cross(&force));
+            let ml = r0t * (moment - (el.point(*sigma) + offset).cross(&force));
             let res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
             for (c, r) in res.iter().enumerate().take(components) {
                 if *r != 0.0 {
@@ -353,6 +358,15 @@ impl FfrModel {
             }
         }
         kg
+    }
+
+    /// Offset (root frame) of element e's elastic line, on which its strains are taken, from
+    /// its reference axis: the shear centre of its mid section, as in the structural stiffness.
+    pub(crate) fn elastic_offset(&self, e: usize) -> Vector3<f64> {
+        let el = &self.mesh.elements[e];
+        let mid = self.mesh.section_at(el.arc(0.5));
+        let fr = el.frame(mid.twist);
+        mid.sc[0] * fr.column(1) + mid.sc[1] * fr.column(2)
     }
 
     /// K_geo,k of the 12 basis fields.
@@ -447,10 +461,11 @@ impl FfrModel {
                     (force, moment)
                 });
                 if proj == Projection::Complemented {
+                    let offset = self.elastic_offset(e);
                     for &i in &by_element[e] {
                         let smp = &self.samples[i];
                         let sr = smp.shape.fixed_view::<3, 12>(3, 0).into_owned();
-                        kg += sr.transpose() * smp.mp.k_theta(&f) * sr * smp.weight;
+                        kg += sr.transpose() * smp.mp.k_theta(&f, &offset) * sr * smp.weight;
                     }
                 }
                 let map = self.map(e);

@@ -287,13 +287,16 @@ impl AeroModel {
                         }
                     });
                     if complemented && c < 3 {
+                        let elastic = model.elastic_offset(e);
                         for &i in &by_element[e] {
                             let p = &self.points[i];
                             let pw = weight(p);
                             if pw != 0.0 {
                                 // ½ θᵀ [(f·u) I − sym(f uᵀ)] θ of the force f at offset u
-                                let fu = dir * p.offset.transpose();
-                                let kt = dir.dot(&p.offset) * Matrix3::identity() - 0.5 * (fu + fu.transpose());
+                                // from the elastic line
+                                let u = p.offset - elastic;
+                                let fu = dir * u.transpose();
+                                let kt = dir.dot(&u) * Matrix3::identity() - 0.5 * (fu + fu.transpose());
                                 let sr = p.shape.fixed_view::<3, 12>(3, 0).into_owned();
                                 kg += pw * sr.transpose() * kt * sr;
                             }

@@ -125,12 +125,14 @@ impl MassPoint {
     }
 
     /// Geometric stiffness on the section rotation from the second-order motion of the offset
-    /// particles, u_A → u_A + θ̃u_A + ½θ̃θ̃u_A, under the body force f = ρ b(u₀):
-    /// K_θ = (∫f·u_A) I − sym(∫f u_Aᵀ) (acts on θ = S_rot q).
-    pub fn k_theta(&self, f: &Field) -> Matrix3<f64> {
+    /// particles about the point `o` of the section (offset from the reference axis) whose
+    /// line carries the beam's second-order kinematics, u = u_A − o → u + θ̃u + ½θ̃θ̃u, under
+    /// the body force f = ρ b(u₀): K_θ = (∫f·u) I − sym(∫f uᵀ) (acts on θ = S_rot q).
+    pub fn k_theta(&self, f: &Field, o: &Vector3<f64>) -> Matrix3<f64> {
         let b0 = f.beta - f.a * self.r;
-        let fu = self.m * self.c.dot(&b0) - (f.a * self.j).trace();
-        let fut = self.m * b0 * self.c.transpose() - f.a * self.j;
+        let force = self.body_force(f);
+        let fu = self.m * self.c.dot(&b0) - (f.a * self.j).trace() - force.dot(o);
+        let fut = self.m * b0 * self.c.transpose() - f.a * self.j - force * o.transpose();
         fu * Matrix3::identity() - 0.5 * (fut + fut.transpose())
     }
 }
