@@ -108,6 +108,7 @@ fn fork_supported_strip_under_uniform_moment_buckles_at_its_closed_form() {
     // a unit moment about e₃ bends the strip in its stiff plane (shear vanishes)
     let b = constrained(&beam(N, strip(), [0.0, 0.0, 0.0, 0.0, 0.0, 1.0]), &fork());
     let got = critical_factor(&b);
+    println!("fork-supported strip: M_cr = {got:.6} N·m, closed form {:.6} N·m", m_cr());
     assert!(rel(got, m_cr()) < 0.01, "M_cr = {got} N·m, closed form {} N·m", m_cr());
 }
 
@@ -186,5 +187,6 @@ fn shaft_clamped_at_both_ends_buckles_under_torque_at_greenhill() {
     let t = greenhill_clamped();
     assert!(rel(t / std::f64::consts::PI, 2.861) < 1e-3, "Greenhill root {} π", t / std::f64::consts::PI);
     let expected = t * ei / L;
+    println!("clamped shaft: M_cr = {got:.6} N·m, Greenhill {expected:.6} N·m");
     assert!(rel(got, expected) < 0.01, "M_cr = {got} N·m, Greenhill {expected} N·m");
 }

@@ -191,30 +191,44 @@ pub type Resultants = [f64; 6];
 /// plus the tension–torsion term ½ N k_A² φ′². With only N this is [`geometric_local`].
 pub fn geometric_full_local(l: f64, res: &[Resultants; 4], ka2: &[f64; 4]) -> Mat12 {
     let mut k = Mat12::zeros();
-    for (((s, w), r), ka) in GAUSS.iter().zip(res).zip(ka2) {
-        let [n, v2, v3, m1, m2, m3] = *r;
-        // indices of g: 0 v′, 1 w′, 2 φ′, 3 v″, 4 w″, 5 φ
-        let mut d = SMatrix::<f64, 6, 6>::zeros();
-        d[(0, 0)] = n;
-        d[(1, 1)] = n;
-        d[(2, 2)] = n * ka;
-        let mut pair = |i: usize, j: usize, v: f64| {
-            d[(i, j)] += v;
-            d[(j, i)] += v;
-        };
-        pair(5, 1, 0.5 * v2); // ½ V₂ φ w′
-        pair(5, 0, -0.5 * v3); // −½ V₃ φ v′
-        pair(0, 4, -0.5 * m1); // −½ M₁ (v′ w″ − w′ v″)
-        pair(1, 3, 0.5 * m1);
-        pair(0, 2, -0.5 * m2); // −½ M₂ (v′ φ′ − φ v″)
-        pair(5, 3, 0.5 * m2);
-        pair(1, 2, -0.5 * m3); // −½ M₃ (w′ φ′ − φ w″)
-        pair(5, 4, 0.5 * m3);
-        let g = stress_rows(*s, l);
-        // ½ gᵀ D g with the pairs entered once each side: the quadratic form is gᵀ D g / 2
-        k += (w * l) * g.transpose() * d * g;
+    for g in 0..4 {
+        k += geometric_point_local(l, g, &res[g], ka2[g]);
     }
     k
+}
+
+/// The part of [`geometric_full_local`] from Gauss point g alone with the unit resultant
+/// component c (0 … 5 over N, V₂, V₃, M₁, M₂, M₃): the element is linear in the sampled
+/// resultants, so these 24 matrices span it.
+pub fn geometric_unit_local(l: f64, g: usize, c: usize, ka2: f64) -> Mat12 {
+    let mut r = [0.0; 6];
+    r[c] = 1.0;
+    geometric_point_local(l, g, &r, ka2)
+}
+
+fn geometric_point_local(l: f64, g: usize, r: &Resultants, ka2: f64) -> Mat12 {
+    let (s, w) = GAUSS[g];
+    let [n, v2, v3, m1, m2, m3] = *r;
+    // indices of the operator rows: 0 v′, 1 w′, 2 φ′, 3 v″, 4 w″, 5 φ
+    let mut d = SMatrix::<f64, 6, 6>::zeros();
+    d[(0, 0)] = n;
+    d[(1, 1)] = n;
+    d[(2, 2)] = n * ka2;
+    let mut pair = |i: usize, j: usize, v: f64| {
+        d[(i, j)] += v;
+        d[(j, i)] += v;
+    };
+    pair(5, 1, 0.5 * v2); // ½ V₂ φ w′
+    pair(5, 0, -0.5 * v3); // −½ V₃ φ v′
+    pair(0, 4, -0.5 * m1); // −½ M₁ (v′ w″ − w′ v″)
+    pair(1, 3, 0.5 * m1);
+    pair(0, 2, -0.5 * m2); // −½ M₂ (v′ φ′ − φ v″)
+    pair(5, 3, 0.5 * m2);
+    pair(1, 2, -0.5 * m3); // −½ M₃ (w′ φ′ − φ w″)
+    pair(5, 4, 0.5 * m3);
+    let op = stress_rows(s, l);
+    // ½ gᵀ D g with the pairs entered once each side: the quadratic form is gᵀ D g / 2
+    (w * l) * op.transpose() * d * op
 }
 
 /// Transforms a local 6×12 shape matrix to the root frame: rows rotated by R, node DOF

@@ -322,14 +322,7 @@ impl FfrModel {
                 (0..4 * components)
                     .map(|gc| {
                         let (g, c) = (gc / components, gc % components);
-                        let res: [element::Resultants; 4] = std::array::from_fn(|i| {
-                            let mut r = [0.0; 6];
-                            if i == g {
-                                r[c] = 1.0;
-                            }
-                            r
-                        });
-                        let local = element::on_elastic_line(&element::geometric_full_local(el.length, &res, &tt), [o.y, o.z]);
+                        let local = element::on_elastic_line(&element::geometric_unit_local(el.length, g, c, tt[g]), [o.y, o.z]);
                         element::matrix_global(&local, &el.frame0)
                     })
                     .collect()
@@ -353,7 +346,8 @@ impl FfrModel {
             let res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
             for (c, r) in res.iter().enumerate().take(components) {
                 if *r != 0.0 {
-                    kg += *r * unit[g * components + c];
+                    let r = *r;
+                    kg.zip_apply(&unit[g * components + c], |a, b| *a += r * b);
                 }
             }
         }

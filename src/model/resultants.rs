@@ -30,12 +30,17 @@ impl FfrModel {
             (-fb.beta, fb.a)
         }).collect();
         let spins: Vec<Matrix3<f64>> = (0..3).map(|k| 2.0 * tilde(&Vector3::ith(k, 1.0))).collect();
-        let add = |dst: &mut [f64], i: usize, w: f64, plus: (Vector3<f64>, Vector3<f64>), minus: (Vector3<f64>, Vector3<f64>)| {
-            for r in 0..3 {
-                dst[r * n + i] += 0.5 * w * (plus.0[r] - minus.0[r]);
-                dst[(r + 3) * n + i] += 0.5 * w * (plus.1[r] - minus.1[r]);
-            }
+        // the linear part of a quadratic R: (R(+e) − R(−e)) / 2
+        let linear = |plus: (Vector3<f64>, Vector3<f64>), minus: (Vector3<f64>, Vector3<f64>)| -> Vector6<f64> {
+            let mut v = Vector6::zeros();
+            v.fixed_rows_mut::<3>(0).copy_from(&(0.5 * (plus.0 - minus.0)));
+            v.fixed_rows_mut::<3>(3).copy_from(&(0.5 * (plus.1 - minus.1)));
+            v
         };
+        // per sample, the linear parts for the 6 unit axis coordinates x = [d; θ], one row of
+        // 6 per map: the 12 fields (q), the 3 spins (q̇), and q̈; a DOF's column is then the
+        // combination by its shape column (the linear part is linear)
+        let mut unit = vec![[Vector6::zeros(); 6]; N_FIELD_BASIS + 4];
         for smp in &self.samples {
             let w = smp.weight;
             let mp = &smp.mp;
@@ -46,19 +51,36 @@ impl FfrModel {
                     maps.zeroth[b][r + 3] += w * m0[r];
                 }
             }
+            for k in 0..6 {
+                let e = Vector6::ith(k, 1.0);
+                for (b, (a0, fa)) in fields.iter().enumerate() {
+                    unit[b][k] = linear(sample_inertia(mp, a0, fa, &z3, &e, &z6, &z6), sample_inertia(mp, a0, fa, &z3, &(-e), &z6, &z6));
+                }
+                for (s, w2) in spins.iter().enumerate() {
+                    unit[N_FIELD_BASIS + s][k] = linear(sample_inertia(mp, &zv, &z3, w2, &z6, &e, &z6), sample_inertia(mp, &zv, &z3, w2, &z6, &(-e), &z6));
+                }
+                unit[N_FIELD_BASIS + 3][k] = linear(sample_inertia(mp, &zv, &z3, &z3, &z6, &z6, &e), sample_inertia(mp, &zv, &z3, &z3, &z6, &z6, &(-e)));
+            }
             let map = self.map(smp.element);
             for a in 0..12 {
                 let Some(i) = map[a] else { continue };
-                let e: Vector6<f64> = smp.shape.column(a).into_owned();
-                for (b, (a0, fa)) in fields.iter().enumerate() {
-                    let dst = &mut maps.q[b * 6 * n..(b + 1) * 6 * n];
-                    add(dst, i, w, sample_inertia(mp, a0, fa, &z3, &e, &z6, &z6), sample_inertia(mp, a0, fa, &z3, &(-e), &z6, &z6));
+                let col = smp.shape.column(a);
+                for (m, rows) in unit.iter().enumerate() {
+                    let mut v = Vector6::zeros();
+                    for k in 0..6 {
+                        if col[k] != 0.0 {
+                            v += col[k] * rows[k];
+                        }
+                    }
+                    let dst = match m {
+                        b if b < N_FIELD_BASIS => &mut maps.q[b * 6 * n..(b + 1) * 6 * n],
+                        b if b < N_FIELD_BASIS + 3 => &mut maps.qd[(b - N_FIELD_BASIS) * 6 * n..(b - N_FIELD_BASIS + 1) * 6 * n],
+                        _ => &mut maps.qdd[..],
+                    };
+                    for r in 0..6 {
+                        dst[r * n + i] += w * v[r];
+                    }
                 }
-                for (k, w2) in spins.iter().enumerate() {
-                    let dst = &mut maps.qd[k * 6 * n..(k + 1) * 6 * n];
-                    add(dst, i, w, sample_inertia(mp, &zv, &z3, w2, &z6, &e, &z6), sample_inertia(mp, &zv, &z3, w2, &z6, &(-e), &z6));
-                }
-                add(&mut maps.qdd, i, w, sample_inertia(mp, &zv, &z3, &z3, &z6, &z6, &e), sample_inertia(mp, &zv, &z3, &z3, &z6, &z6, &(-e)));
             }
         }
         maps
