@@ -153,6 +153,21 @@ pub fn default_basis(model: &FfrModel, count: usize) -> usize {
 }
 
 /// The `count` lowest modes of the blade linearised around the steady hub motion (ω̇ = 0).
+/// Damping ratio below which a mode is reported unstable (round-off gives ±1e-15).
+pub const UNSTABLE_DAMPING: f64 = -1e-6;
+
+/// Says how a mode is unstable, or None: a divergence (a real positive eigenvalue, listed
+/// with frequency 0 and damping ratio −1) or a growing oscillation (flutter).
+pub fn instability(name: &str, frequency_hz: f64, damping_ratio: f64) -> Option<String> {
+    if damping_ratio <= -1.0 + 1e-9 {
+        Some(format!("{name} diverges (a real positive eigenvalue, listed as 0 Hz with damping ratio −1): the blade is statically unstable about the state it is linearised about"))
+    } else if damping_ratio < UNSTABLE_DAMPING {
+        Some(format!("{name} is unstable: it oscillates at {frequency_hz:.4} Hz with a growing amplitude (damping ratio {damping_ratio:.3e})"))
+    } else {
+        None
+    }
+}
+
 pub fn modes_at(model: &FfrModel, motion: &HubMotion, count: usize) -> Result<Vec<Mode>, ModalError> {
     modes_with_basis(model, motion, count, default_basis(model, count))
 }

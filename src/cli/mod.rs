@@ -5,7 +5,7 @@ pub mod simulate;
 
 use crate::io::blade_or_default_with_warnings;
 use crate::analysis::campbell::{campbell, label_modes, Campbell};
-use crate::analysis::modal::modes_at;
+use crate::analysis::modal::{instability, modes_at};
 use crate::model::loads::AeroModel;
 use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, GeometricStiffness, ModelOptions, Projection};
 use clap::{Args, Parser, Subcommand};
@@ -205,14 +205,34 @@ fn load(args: &ModelArgs) -> Result<Blade, String> {
     Ok(blade)
 }
 
-fn model(blade: &Blade, projection: Projection, m: &ModelArgs) -> Result<FfrModel, String> {
+/// The model, with the steady aero loads of `--aero-load` set, and their generalised load.
+fn model(blade: &Blade, projection: Projection, m: &ModelArgs) -> Result<(FfrModel, Option<Vec<f64>>), String> {
     let mut fm = FfrModel::new(blade, ModelOptions { projection, geometric_stiffness: m.geometric_stiffness });
+    let mut external = None;
     if let Some(path) = &m.aero_load {
         let loads = read_aero_load(path, blade.aero.stations.len())?;
         let aero = AeroModel::new(&fm, &blade.aero);
+        external = Some(aero.project(&loads));
         fm.set_steady_loads(&aero, loads).map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    Ok(fm)
+    Ok((fm, external))
+}
+
+/// Warns on stderr where the linearisation at a speed is not to be trusted: a steady
+/// deflection too large for it, unstable modes.
+fn warn_linearisation(fm: &FfrModel, external: Option<&[f64]>, rotor: &crate::model::Rotor, speed: f64, unstable: &[String]) {
+    let rpm = speed * 30.0 / std::f64::consts::PI;
+    if let Some(w) = crate::analysis::statics::linearisation_warning(fm, &steady_rotation(rotor, speed), external) {
+        eprintln!("warning: at {rpm:.2} rpm {w}");
+    }
+    warn_linearisation_modes(speed, unstable);
+}
+
+fn warn_linearisation_modes(speed: f64, unstable: &[String]) {
+    let rpm = speed * 30.0 / std::f64::consts::PI;
+    for u in unstable {
+        eprintln!("warning: at {rpm:.2} rpm {u}");
+    }
 }
 
 /// The CSV of one or more Campbell diagrams (one row per speed and line).
@@ -289,8 +309,21 @@ fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_pa
     };
     let mut results = Vec::new();
     for p in &projections {
-        let fm = model(&blade, *p, m)?;
+        let (fm, external) = model(&blade, *p, m)?;
         let c = campbell(&fm, &blade.rotor, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
+        for (si, w) in c.speeds.iter().enumerate() {
+            let unstable: Vec<String> = c
+                .lines
+                .iter()
+                .filter_map(|l| l.points.get(si).and_then(|pt| instability(&format!("line {} ({}, inertial loads {p})", l.label, pt.label), pt.frequency_hz, pt.damping_ratio)))
+                .collect();
+            // the steady deflection does not depend on the projection's Campbell lines: once
+            if Some(p) == projections.first() {
+                warn_linearisation(&fm, external.as_deref(), &blade.rotor, *w, &unstable);
+            } else {
+                warn_linearisation_modes(*w, &unstable);
+            }
+        }
         results.push((*p, c));
     }
     let table: Vec<(Projection, &Campbell)> = results.iter().map(|(p, c)| (*p, c)).collect();
@@ -311,9 +344,11 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
         Some(r) => return Err(format!("--rpm {r}: must be a non-negative number")),
         None => blade.rotor.nominal_speed,
     };
-    let fm = model(&blade, m.inertial_loads, m)?;
+    let (fm, external) = model(&blade, m.inertial_loads, m)?;
     let modes = modes_at(&fm, &steady_rotation(&blade.rotor, speed), m.modes).map_err(|e| e.to_string())?;
     let labels = label_modes(&modes);
+    let unstable: Vec<String> = modes.iter().zip(&labels).enumerate().filter_map(|(i, (md, l))| instability(&format!("mode {} ({l})", i + 1), md.frequency_hz, md.damping_ratio)).collect();
+    warn_linearisation(&fm, external.as_deref(), &blade.rotor, speed, &unstable);
     println!("{}", blade.name);
     println!("rotor speed {:.3} rpm ({:.4} rad/s), {} elements, {} DOFs, inertial loads {}", speed * 30.0 / std::f64::consts::PI, speed, fm.mesh.elements.len(), fm.n, m.inertial_loads);
     println!("{:>4}  {:>12}  {:>10}  {:>10}  {:<11} {:>5} {:>5} {:>5} {:>5}", "mode", "freq (Hz)", "per rev", "damping", "label", "flap", "lag", "tors", "axial");

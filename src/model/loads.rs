@@ -148,6 +148,17 @@ impl AeroModel {
         &self.b
     }
 
+    /// The generalised load B l of packed station loads l (6 per station, root frame).
+    pub fn project(&self, loads: &[f64]) -> Vec<f64> {
+        let mut q = vec![0.0; self.n];
+        for (c, l) in loads.iter().enumerate() {
+            if *l != 0.0 {
+                q.iter_mut().zip(&self.b[c * self.n..(c + 1) * self.n]).for_each(|(a, b)| *a += l * b);
+            }
+        }
+        q
+    }
+
     /// The resultant as maps per station j: Σ wⱼ of its interpolation weights, Σ wⱼ P of
     /// the load points, and the 3 × n map Σ wⱼ (d + θ × u_e) of their displacement, so that
     /// force = Σⱼ wⱼ fⱼ and moment = Σⱼ (Pⱼ + Uⱼ q) × fⱼ + wⱼ mⱼ, exactly the summation `AeroModel::resultant` of [`super::oracle`].
