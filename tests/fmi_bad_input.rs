@@ -14,12 +14,13 @@
 //! it returned, also with logging off (src/fmi/instance.rs: discards and errors are always
 //! logged), that the message names the offending thing (function, value reference, variable,
 //! argument or state) where the implementation does so, and the state afterwards: errors move
-//! the instance to Terminated (as the Reference FMUs do), illegal call sequences leave it where
-//! it was (src/fmi/ffi.rs). The state is probed with fmi2SetupExperiment, legal only in
+//! the instance to the FMI error state, illegal call sequences leave it where it was
+//! (src/fmi/ffi.rs). The state is probed with fmi2SetupExperiment, legal only in
 //! Instantiated, whose "Illegal call sequence (the instance is X)" line names the state.
 //!
-//! The FMI "error" state is reached by an error in stepComplete; the implementation documents
-//! that it is then Terminated. Expectations come from the FMI 2.0 standard (state table of
+//! The FMI "error" state is reached by an error in stepComplete; its "Illegal call sequence"
+//! line says that only fmi2Reset, fmi2FreeInstance, the FMU-state functions and the getters
+//! are allowed there. Expectations come from the FMI 2.0 standard (state table of
 //! section 4.2.4, capability flags, fmi2Status semantics) or the project's documented
 //! behaviour, never from what the code returned. Where the implementation disagrees, the case
 //! is listed in KNOWN_DEVIATIONS with the reason: it still runs and is reported as XFAIL, and
@@ -92,14 +93,15 @@ impl St {
             St::E => "error",
         }
     }
-    /// The implementation's name (an error moves the instance to Terminated, documented).
+    /// The implementation's name, as its "Illegal call sequence" line gives it.
     fn imp(self) -> &'static str {
         match self {
             St::I => "Instantiated",
             St::IM => "InitializationMode",
             St::SC => "StepComplete",
             St::SF => "StepFailed",
-            St::T | St::E => "Terminated",
+            St::T => "Terminated",
+            St::E => "error state",
         }
     }
 }
@@ -154,7 +156,11 @@ fn probe(f: &Fmu) -> String {
     }
     f.since(m)
         .iter()
-        .find_map(|l| l.message.split("(the instance is ").nth(1).map(|r| r.trim_end_matches(['.', ')']).to_string()))
+        .find_map(|l| {
+            let rest = l.message.split("(the instance is ").nth(1)?;
+            // "in the error state after …: only fmi2Reset, … are allowed)" names the error state
+            Some(if rest.starts_with("in the error state") { "error state".to_string() } else { rest.trim_end_matches(['.', ')']).to_string() })
+        })
         .unwrap_or_else(|| format!("unknown (probe returned {})", sname(s)))
 }
 
@@ -415,8 +421,8 @@ fn allowed_outcome(f: Func, st: St) -> Want {
         Terminate => Want::ok("Terminated"),
         Reset => Want::ok("Instantiated"),
         // not provided: providesDirectionalDerivative = false, canInterpolateInputs = false,
-        // maxOutputDerivativeOrder = 0; an error, so Terminated afterwards
-        GetDirectionalDerivative | SetRealInputDerivatives | GetRealOutputDerivatives => Want::error(&[f.name()], "Terminated"),
+        // maxOutputDerivativeOrder = 0; an error, so the error state afterwards
+        GetDirectionalDerivative | SetRealInputDerivatives | GetRealOutputDerivatives => Want::error(&[f.name()], "error state"),
         // "If a status is required which cannot be retrieved by the slave it returns fmi2Discard"
         GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => Want::ok_or_discard(st.imp()),
         _ => Want::ok(st.imp()),
@@ -893,7 +899,7 @@ fn g_null_pointers() -> Vec<Case> {
                         (true, false) => "`vr`",
                         _ => "`value`",
                     };
-                    Want::error(&[arg, "must not be NULL"], "Terminated")
+                    Want::error(&[arg, "must not be NULL"], "error state")
                 };
                 let vals = [val];
                 out.push(check(&f, a.name(), Class::NullPointer, format!("{desc}, in {}", st.label()), want, || unsafe {
@@ -904,12 +910,12 @@ fn g_null_pointers() -> Vec<Case> {
     }
     // fmi2SetDebugLogging categories
     let f = make(St::IM, false);
-    out.push(check(&f, "fmi2SetDebugLogging", Class::NullPointer, "categories = NULL, nCategories = 1", Want::error(&["`categories`", "must not be NULL"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2SetDebugLogging", Class::NullPointer, "categories = NULL, nCategories = 1", Want::error(&["`categories`", "must not be NULL"], "error state"), || unsafe {
         fmi2SetDebugLogging(f.c, 1, 1, null())
     }));
     let f = make(St::IM, true);
     let cats = [null::<c_char>()];
-    out.push(check(&f, "fmi2SetDebugLogging", Class::NullPointer, "categories[0] = NULL", Want::error(&["fmi2SetDebugLogging", "NULL"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2SetDebugLogging", Class::NullPointer, "categories[0] = NULL", Want::error(&["fmi2SetDebugLogging", "NULL"], "error state"), || unsafe {
         fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr())
     }));
     let f = make(St::IM, false);
@@ -918,15 +924,15 @@ fn g_null_pointers() -> Vec<Case> {
     }));
     // the functions this FMU does not provide, with NULL arrays: still an error, no crash
     let f = make(St::SC, true);
-    out.push(check(&f, "fmi2GetDirectionalDerivative", Class::NullPointer, "all arrays NULL, nUnknown = nKnown = 1", Want::error(&["fmi2GetDirectionalDerivative"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2GetDirectionalDerivative", Class::NullPointer, "all arrays NULL, nUnknown = nKnown = 1", Want::error(&["fmi2GetDirectionalDerivative"], "error state"), || unsafe {
         fmi2GetDirectionalDerivative(f.c, null(), 1, null(), 1, null(), null_mut())
     }));
     let f = make(St::SC, false);
-    out.push(check(&f, "fmi2SetRealInputDerivatives", Class::NullPointer, "all arrays NULL, nvr = 1", Want::error(&["fmi2SetRealInputDerivatives"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2SetRealInputDerivatives", Class::NullPointer, "all arrays NULL, nvr = 1", Want::error(&["fmi2SetRealInputDerivatives"], "error state"), || unsafe {
         fmi2SetRealInputDerivatives(f.c, null(), 1, null(), null())
     }));
     let f = make(St::SC, true);
-    out.push(check(&f, "fmi2GetRealOutputDerivatives", Class::NullPointer, "all arrays NULL, nvr = 1", Want::error(&["fmi2GetRealOutputDerivatives"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2GetRealOutputDerivatives", Class::NullPointer, "all arrays NULL, nvr = 1", Want::error(&["fmi2GetRealOutputDerivatives"], "error state"), || unsafe {
         fmi2GetRealOutputDerivatives(f.c, null(), 1, null(), null_mut())
     }));
     // status functions with a NULL out pointer, in the states where they are legal
@@ -941,7 +947,7 @@ fn g_null_pointers() -> Vec<Case> {
         ];
         for (j, (name, kind, call)) in calls.into_iter().enumerate() {
             let f = make(st, (i + j) % 2 == 0);
-            out.push(check(&f, name, Class::NullPointer, format!("value = NULL, in {}", st.label()), Want::error(&[name, "`value`", "must not be NULL"], "Terminated"), || unsafe { call(f.c, kind) }));
+            out.push(check(&f, name, Class::NullPointer, format!("value = NULL, in {}", st.label()), Want::error(&[name, "`value`", "must not be NULL"], "error state"), || unsafe { call(f.c, kind) }));
         }
     }
     out
@@ -986,7 +992,7 @@ fn g_unknown_vr() -> Vec<Case> {
             n += 1;
             let f = make(St::IM, n % 2 == 0);
             let name = format!("value reference {vr}");
-            out.push(check(&f, a.name(), Class::UnknownVr, format!("vr {vr} ({d}), in initializationMode"), Want::error(&[name.as_str()], "Terminated"), || unsafe {
+            out.push(check(&f, a.name(), Class::UnknownVr, format!("vr {vr} ({d}), in initializationMode"), Want::error(&[name.as_str()], "error state"), || unsafe {
                 access(a, f.c, &vr, 1, Some(&[0.0]))
             }));
         }
@@ -996,7 +1002,7 @@ fn g_unknown_vr() -> Vec<Case> {
                 n += 1;
                 let f = make(st, n % 2 == 0);
                 let name = format!("value reference {vr}");
-                out.push(check(&f, a.name(), Class::UnknownVr, format!("vr {vr}, in {}", st.label()), Want::error(&[name.as_str()], "Terminated"), || unsafe {
+                out.push(check(&f, a.name(), Class::UnknownVr, format!("vr {vr}, in {}", st.label()), Want::error(&[name.as_str()], "error state"), || unsafe {
                     access(a, f.c, &vr, 1, Some(&[0.0]))
                 }));
             }
@@ -1009,9 +1015,9 @@ fn g_unknown_vr() -> Vec<Case> {
         let name = format!("value reference {}", u32::MAX);
         let want = if a.fam() == Fam::String {
             // no String variables: the first reference is already refused
-            Want::error(&[format!("value reference {good}")], "Terminated")
+            Want::error(&[format!("value reference {good}")], "error state")
         } else {
-            Want::error(&[name.as_str()], "Terminated")
+            Want::error(&[name.as_str()], "error state")
         };
         out.push(check(&f, a.name(), Class::UnknownVr, format!("[{good}, u32::MAX], in initializationMode"), want, || unsafe { access(a, f.c, vrs.as_ptr(), 2, Some(&[val, val])) }));
     }
@@ -1027,7 +1033,7 @@ fn g_wrong_type() -> Vec<Case> {
             let f = make(St::IM, n % 2 == 0);
             let name = format!("value reference {}", v.vr);
             let val = [1.0];
-            out.push(check(&f, a.name(), Class::WrongType, format!("{:?} `{}` (vr {}), in initializationMode", v.fam, v.name, v.vr), Want::error(&[name.as_str()], "Terminated"), || unsafe {
+            out.push(check(&f, a.name(), Class::WrongType, format!("{:?} `{}` (vr {}), in initializationMode", v.fam, v.name, v.vr), Want::error(&[name.as_str()], "error state"), || unsafe {
                 access(a, f.c, &v.vr, 1, Some(&val))
             }));
         }
@@ -1048,7 +1054,7 @@ fn g_causality() -> Vec<Case> {
                     n += 1;
                     let f = make(st, n % 2 == 0);
                     let vrn = format!("value reference {}", v.vr);
-                    out.push(check(&f, a.name(), Class::Causality, format!("set {} `{}`, in {}", v.causality, v.name, st.label()), Want::error(&[v.name.as_str(), vrn.as_str(), "cannot be set"], "Terminated"), || unsafe {
+                    out.push(check(&f, a.name(), Class::Causality, format!("set {} `{}`, in {}", v.causality, v.name, st.label()), Want::error(&[v.name.as_str(), vrn.as_str(), "cannot be set"], "error state"), || unsafe {
                         access(a, f.c, &v.vr, 1, Some(&val))
                     }));
                 }
@@ -1064,7 +1070,7 @@ fn g_causality() -> Vec<Case> {
                 }
                 n += 1;
                 let f = make(St::SC, n % 2 == 0);
-                out.push(check(&f, a.name(), Class::Causality, format!("set fixed parameter `{}`, in stepComplete", v.name), Want::error(&[v.name.as_str(), "fixed parameter"], "Terminated"), || unsafe {
+                out.push(check(&f, a.name(), Class::Causality, format!("set fixed parameter `{}`, in stepComplete", v.name), Want::error(&[v.name.as_str(), "fixed parameter"], "error state"), || unsafe {
                     access(a, f.c, &v.vr, 1, Some(&val))
                 }));
             }
@@ -1099,9 +1105,9 @@ fn g_non_finite() -> Vec<Case> {
             for x in bad {
                 n += 1;
                 let f = make(st, n % 2 == 0);
-                let mut case = check(&f, "fmi2SetReal", Class::NonFinite, format!("`{}` = {}, in {}", v.name, fmt_f(x), st.label()), Want::error(&[v.name.as_str(), "finite"], "Terminated"), || f.set_real(v.vr, x));
+                let mut case = check(&f, "fmi2SetReal", Class::NonFinite, format!("`{}` = {}, in {}", v.name, fmt_f(x), st.label()), Want::error(&[v.name.as_str(), "finite"], "error state"), || f.set_real(v.vr, x));
                 // refused, so not applied: the start value is still there (GetReal is legal
-                // in Terminated)
+                // in the error state)
                 let (s, got) = f.get_real_status(v.vr);
                 if s != fmi2OK || got != start_value(&v) {
                     case.problems.push(format!("read back {} = {} (status {}), the start value is {}", v.name, got, sname(s), start_value(&v)));
@@ -1114,7 +1120,7 @@ fn g_non_finite() -> Vec<Case> {
     for x in bad {
         n += 1;
         let f = make(St::I, n % 2 == 0);
-        out.push(check(&f, "fmi2SetupExperiment", Class::NonFinite, format!("startTime = {}", fmt_f(x)), Want::error(&["fmi2SetupExperiment", "startTime"], "Terminated"), || unsafe {
+        out.push(check(&f, "fmi2SetupExperiment", Class::NonFinite, format!("startTime = {}", fmt_f(x)), Want::error(&["fmi2SetupExperiment", "startTime"], "error state"), || unsafe {
             fmi2SetupExperiment(f.c, 0, 0.0, x, 0, 0.0)
         }));
     }
@@ -1123,10 +1129,12 @@ fn g_non_finite() -> Vec<Case> {
         for (what, t, h) in [("communicationStepSize", 0.0, x), ("currentCommunicationPoint", x, 1e-3)] {
             n += 1;
             let f = make(St::SC, n % 2 == 0);
-            let mut case = check(&f, "fmi2DoStep", Class::NonFinite, format!("{what} = {}", fmt_f(x)), Want::error(&["fmi2DoStep", what], "Terminated"), || unsafe { fmi2DoStep(f.c, t, h, 0) });
-            let (s, last) = f.last_time();
-            if s != fmi2OK || last != 0.0 {
-                case.problems.push(format!("last successful time {last} (status {}) after a refused step, expected 0", sname(s)));
+            let before = f.get_real_status(VR_TIP_DISP + 2);
+            let mut case = check(&f, "fmi2DoStep", Class::NonFinite, format!("{what} = {}", fmt_f(x)), Want::error(&["fmi2DoStep", what], "error state"), || unsafe { fmi2DoStep(f.c, t, h, 0) });
+            // the error state allows the getters (not fmi2GetRealStatus): nothing was stepped
+            let after = f.get_real_status(VR_TIP_DISP + 2);
+            if after != before {
+                case.problems.push(format!("tip displacement {after:?} after a refused step, {before:?} before"));
             }
             out.push(case);
         }
@@ -1140,7 +1148,7 @@ fn g_range() -> Vec<Case> {
     let mut one = |out: &mut Vec<Case>, a: Acc, vr: u32, name: &str, x: f64, legal: bool, read_back: Option<f64>| {
         n += 1;
         let f = make(St::IM, n % 2 == 0);
-        let want = if legal { Want::ok("InitializationMode") } else { Want::error(&[name], "Terminated") };
+        let want = if legal { Want::ok("InitializationMode") } else { Want::error(&[name], "error state") };
         let desc = format!("`{name}` = {}{}", fmt_f(x), if legal { " (legal)" } else { "" });
         let mut case = check(&f, a.name(), Class::Range, desc, want, || unsafe { access(a, f.c, &vr, 1, Some(&[x])) });
         if let (false, Some(start)) = (legal, read_back) {
@@ -1190,7 +1198,7 @@ fn g_range() -> Vec<Case> {
     out.push(check(&f, "fmi2SetInteger", Class::Range, "`solver.modes` = i32::MAX with modal (legal until the model is built)", Want::ok("InitializationMode"), || unsafe {
         fmi2SetInteger(f.c, &VR_MODES, 1, &i32::MAX)
     }));
-    out.push(check(&f, "fmi2ExitInitializationMode", Class::Range, "after `solver.modes` = i32::MAX with modal", Want::error(&["modes"], "Terminated"), || unsafe { fmi2ExitInitializationMode(f.c) }));
+    out.push(check(&f, "fmi2ExitInitializationMode", Class::Range, "after `solver.modes` = i32::MAX with modal", Want::error(&["modes"], "error state"), || unsafe { fmi2ExitInitializationMode(f.c) }));
     // fmi2DoStep: the step size must be positive, the communication point the FMU's time
     for (desc, t, h, what) in [
         ("communicationStepSize = 0", 0.0, 0.0, "communicationStepSize"),
@@ -1204,10 +1212,11 @@ fn g_range() -> Vec<Case> {
     ] {
         n += 1;
         let f = make(St::SC, n % 2 == 0);
-        let mut case = check(&f, "fmi2DoStep", Class::Range, desc, Want::error(&["fmi2DoStep", what], "Terminated"), || unsafe { fmi2DoStep(f.c, t, h, 0) });
-        let (s, last) = f.last_time();
-        if s != fmi2OK || last != 0.0 {
-            case.problems.push(format!("last successful time {last} (status {}) after a refused step, expected 0", sname(s)));
+        let before = f.get_real_status(VR_TIP_DISP + 2);
+        let mut case = check(&f, "fmi2DoStep", Class::Range, desc, Want::error(&["fmi2DoStep", what], "error state"), || unsafe { fmi2DoStep(f.c, t, h, 0) });
+        let after = f.get_real_status(VR_TIP_DISP + 2);
+        if after != before {
+            case.problems.push(format!("tip displacement {after:?} after a refused step, {before:?} before"));
         }
         out.push(case);
     }
@@ -1217,7 +1226,7 @@ fn g_range() -> Vec<Case> {
         let c = CString::new(*cat).unwrap();
         let p = [c.as_ptr()];
         let frag = format!("`{cat}`");
-        out.push(check(&f, "fmi2SetDebugLogging", Class::Args, format!("unknown category {cat:?}"), Want::error(&["fmi2SetDebugLogging", frag.as_str()], "Terminated"), || unsafe {
+        out.push(check(&f, "fmi2SetDebugLogging", Class::Args, format!("unknown category {cat:?}"), Want::error(&["fmi2SetDebugLogging", frag.as_str()], "error state"), || unsafe {
             fmi2SetDebugLogging(f.c, 1, 1, p.as_ptr())
         }));
     }
@@ -1230,7 +1239,7 @@ fn g_range() -> Vec<Case> {
     let f = make(St::SC, true);
     let bad = [0xffu8, 0xfe, 0];
     let p = [bad.as_ptr() as *const c_char];
-    out.push(check(&f, "fmi2SetDebugLogging", Class::Args, "category not UTF-8", Want::error(&["fmi2SetDebugLogging"], "Terminated"), || unsafe { fmi2SetDebugLogging(f.c, 1, 1, p.as_ptr()) }));
+    out.push(check(&f, "fmi2SetDebugLogging", Class::Args, "category not UTF-8", Want::error(&["fmi2SetDebugLogging"], "error state"), || unsafe { fmi2SetDebugLogging(f.c, 1, 1, p.as_ptr()) }));
     out
 }
 
@@ -1343,7 +1352,7 @@ fn g_state_data() -> Vec<Case> {
     bad.push(fixed("stations 0", &|b| b[20..24].copy_from_slice(&0u32.to_le_bytes())));
     bad.push(fixed("params all 0xFF", &|b| b[24..lay.state].iter_mut().for_each(|x| *x = 0xff)));
     bad.push(fixed("params all 0", &|b| b[24..lay.state].iter_mut().for_each(|x| *x = 0)));
-    for code in [0u8, 6, 255] {
+    for code in [0u8, 7, 255] {
         bad.push(fixed(&format!("state code {code}"), &|b| b[lay.state] = code));
     }
     bad.push(fixed("start time NaN", &|b| b[start_off..start_off + 8].copy_from_slice(&f64::NAN.to_le_bytes())));
@@ -1374,7 +1383,7 @@ fn g_state_data() -> Vec<Case> {
         for &st in states {
             let f = make(st, i % 2 == 0);
             let mut out_state: fmi2FMUstate = null_mut();
-            let mut case = check(&f, "fmi2DeSerializeFMUstate", Class::StateData, format!("{desc}, in {}", st.label()), Want::error(&["fmi2DeSerializeFMUstate"], "Terminated"), || unsafe {
+            let mut case = check(&f, "fmi2DeSerializeFMUstate", Class::StateData, format!("{desc}, in {}", st.label()), Want::error(&["fmi2DeSerializeFMUstate"], "error state"), || unsafe {
                 fmi2DeSerializeFMUstate(f.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut out_state)
             });
             if !out_state.is_null() {
@@ -1387,19 +1396,19 @@ fn g_state_data() -> Vec<Case> {
     // empty and NULL
     let f = make(St::SC, true);
     let mut s: fmi2FMUstate = null_mut();
-    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "serializedState = NULL, size = 0 (empty)", Want::error(&["fmi2DeSerializeFMUstate"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "serializedState = NULL, size = 0 (empty)", Want::error(&["fmi2DeSerializeFMUstate"], "error state"), || unsafe {
         fmi2DeSerializeFMUstate(f.c, null(), 0, &mut s)
     }));
     let f = make(St::SC, false);
-    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "valid pointer, size = 0 (empty)", Want::error(&["fmi2DeSerializeFMUstate"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "valid pointer, size = 0 (empty)", Want::error(&["fmi2DeSerializeFMUstate"], "error state"), || unsafe {
         fmi2DeSerializeFMUstate(f.c, good.as_ptr() as *const c_char, 0, &mut s)
     }));
     let f = make(St::SC, true);
-    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "serializedState = NULL, size = n", Want::error(&["`serializedState`", "NULL"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "serializedState = NULL, size = n", Want::error(&["`serializedState`", "NULL"], "error state"), || unsafe {
         fmi2DeSerializeFMUstate(f.c, null(), n, &mut s)
     }));
     let f = make(St::SC, false);
-    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "FMUstate out pointer = NULL", Want::error(&["fmi2DeSerializeFMUstate", "FMUstate", "NULL"], "Terminated"), || unsafe {
+    out.push(check(&f, "fmi2DeSerializeFMUstate", Class::StateData, "FMUstate out pointer = NULL", Want::error(&["fmi2DeSerializeFMUstate", "FMUstate", "NULL"], "error state"), || unsafe {
         fmi2DeSerializeFMUstate(f.c, good.as_ptr() as *const c_char, n, null_mut())
     }));
     assert!(s.is_null());
@@ -1424,11 +1433,11 @@ fn g_state_data() -> Vec<Case> {
     for (i, &st) in [St::I, St::SC, St::SF, St::T].iter().enumerate() {
         let lg = i % 2 == 0;
         let f = make(st, lg);
-        out.push(check(&f, "fmi2GetFMUstate", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["fmi2GetFMUstate", "FMUstate", "NULL"], "Terminated"), || unsafe {
+        out.push(check(&f, "fmi2GetFMUstate", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["fmi2GetFMUstate", "FMUstate", "NULL"], "error state"), || unsafe {
             fmi2GetFMUstate(f.c, null_mut())
         }));
         let f = make(st, !lg);
-        out.push(check(&f, "fmi2SetFMUstate", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["FMUstate", "NULL"], "Terminated"), || unsafe { fmi2SetFMUstate(f.c, null_mut()) }));
+        out.push(check(&f, "fmi2SetFMUstate", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["FMUstate", "NULL"], "error state"), || unsafe { fmi2SetFMUstate(f.c, null_mut()) }));
         let f = make(st, lg);
         out.push(check(&f, "fmi2FreeFMUstate", Class::StateData, format!("FMUstate pointer = NULL is ignored, in {}", st.label()), Want::ok(st.imp()), || unsafe { fmi2FreeFMUstate(f.c, null_mut()) }));
         let mut s: fmi2FMUstate = null_mut();
@@ -1459,24 +1468,24 @@ fn g_state_data() -> Vec<Case> {
         let f = make(st, !lg);
         let mut r = resources(&f);
         let k = r.bytes.len();
-        out.push(check(&f, "fmi2SerializedFMUstateSize", Class::StateData, format!("size = NULL, in {}", st.label()), Want::error(&["fmi2SerializedFMUstateSize", "`size`", "NULL"], "Terminated"), || unsafe {
+        out.push(check(&f, "fmi2SerializedFMUstateSize", Class::StateData, format!("size = NULL, in {}", st.label()), Want::error(&["fmi2SerializedFMUstateSize", "`size`", "NULL"], "error state"), || unsafe {
             fmi2SerializedFMUstateSize(f.c, r.st, null_mut())
         }));
         release(&f, r);
         let f = make(st, lg);
         let mut sz = 0usize;
-        out.push(check(&f, "fmi2SerializedFMUstateSize", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["FMUstate", "NULL"], "Terminated"), || unsafe {
+        out.push(check(&f, "fmi2SerializedFMUstateSize", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["FMUstate", "NULL"], "error state"), || unsafe {
             fmi2SerializedFMUstateSize(f.c, null_mut(), &mut sz)
         }));
         let mut buf = vec![0u8; k.max(1)];
         let f = make(st, !lg);
-        out.push(check(&f, "fmi2SerializeFMUstate", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["FMUstate", "NULL"], "Terminated"), || unsafe {
+        out.push(check(&f, "fmi2SerializeFMUstate", Class::StateData, format!("FMUstate = NULL, in {}", st.label()), Want::error(&["FMUstate", "NULL"], "error state"), || unsafe {
             fmi2SerializeFMUstate(f.c, null_mut(), buf.as_mut_ptr() as *mut c_char, k)
         }));
         for (desc, size, null_buf) in [("serializedState = NULL", k, true), ("size = 0", 0, false), ("size one byte short", k - 1, false)] {
             let f = make(st, lg);
             r = resources(&f);
-            let want = if null_buf { Want::error(&["serializedState", "NULL"], "Terminated") } else { Want::error(&["fmi2SerializeFMUstate", "bytes"], "Terminated") };
+            let want = if null_buf { Want::error(&["serializedState", "NULL"], "error state") } else { Want::error(&["fmi2SerializeFMUstate", "bytes"], "error state") };
             out.push(check(&f, "fmi2SerializeFMUstate", Class::StateData, format!("{desc}, in {}", st.label()), want, || unsafe {
                 fmi2SerializeFMUstate(f.c, r.st, if null_buf { null_mut() } else { buf.as_mut_ptr() as *mut c_char }, size)
             }));
@@ -1521,7 +1530,7 @@ fn g_recovery() -> Vec<Case> {
         let mut saved: fmi2FMUstate = null_mut();
         req("get", unsafe { fmi2GetFMUstate(f.c, &mut saved) }, fmi2OK, &f);
         let (_, tip) = f.get_real_status(VR_TIP_DISP + 2);
-        out.push(check(&f, func, Class::Recovery, format!("error by {desc}, in stepComplete with a saved state"), Want::error(&[named], "Terminated"), || fail(&f)));
+        out.push(check(&f, func, Class::Recovery, format!("error by {desc}, in stepComplete with a saved state"), Want::error(&[named], "error state"), || fail(&f)));
         out.push(check(&f, "fmi2SetFMUstate", Class::Recovery, format!("restore a saved state after {desc}"), Want::ok("StepComplete"), || unsafe { fmi2SetFMUstate(f.c, saved) }));
         let mut case = check(&f, "fmi2DoStep", Class::Recovery, format!("step after restoring, after {desc}"), Want::ok("StepComplete"), || unsafe { fmi2DoStep(f.c, 1e-3, 1e-3, 0) });
         let g = make(St::SC, false);
@@ -1562,8 +1571,8 @@ fn g_recovery() -> Vec<Case> {
     fix_checksum(&mut bytes);
     let (refused_by, s, lines, mut problems) = load_refused(&f, &bytes, "modes");
     let post = probe(&f);
-    if post != "Terminated" {
-        problems.push(format!("the instance is {post} afterwards, expected Terminated"));
+    if post != "error state" {
+        problems.push(format!("the instance is {post} afterwards, expected the error state"));
     }
     // nothing of the refused bytes may stick: parameters and outputs are those from before
     let mut modal_after = -1;
@@ -1678,12 +1687,12 @@ fn g_recovery() -> Vec<Case> {
     let mut f = make(St::SC, true);
     out.push(check(&f, "fmi2SetDebugLogging", Class::Recovery, "loggingOn = false, all categories", Want::ok("StepComplete"), || unsafe { fmi2SetDebugLogging(f.c, 0, 0, null()) }));
     f.logging = false;
-    out.push(check(&f, "fmi2SetReal", Class::Recovery, "NaN input after logging was switched off", Want::error(&["hub.omega[1]"], "Terminated"), || f.set_real(VR_HUB_OMEGA, f64::NAN)));
+    out.push(check(&f, "fmi2SetReal", Class::Recovery, "NaN input after logging was switched off", Want::error(&["hub.omega[1]"], "error state"), || f.set_real(VR_HUB_OMEGA, f64::NAN)));
     let mut f = make(St::SC, true);
     let cat = [c"logStatusError".as_ptr()];
     out.push(check(&f, "fmi2SetDebugLogging", Class::Recovery, "loggingOn = false for logStatusError", Want::ok("StepComplete"), || unsafe { fmi2SetDebugLogging(f.c, 0, 1, cat.as_ptr()) }));
     f.logging = false;
-    out.push(check(&f, "fmi2DoStep", Class::Recovery, "error after logStatusError was switched off", Want::error(&["fmi2DoStep"], "Terminated"), || unsafe { fmi2DoStep(f.c, 0.0, -1.0, 0) }));
+    out.push(check(&f, "fmi2DoStep", Class::Recovery, "error after logStatusError was switched off", Want::error(&["fmi2DoStep"], "error state"), || unsafe { fmi2DoStep(f.c, 0.0, -1.0, 0) }));
     out
 }
 
@@ -1691,17 +1700,10 @@ fn g_recovery() -> Vec<Case> {
 // Known deviations from the standard / the documented behaviour
 // ------------------------------------------------------------------------------------------
 
-const STATUS_IN_ERROR: &str = "FMI 2.0 section 4.2.4 does not allow fmi2Get*Status in the error state; the implementation maps the error state to Terminated, where they are allowed, so it answers instead of refusing with fmi2Error";
 
 /// (function, case description, why). Remove an entry when src/ is fixed: the test fails on
 /// an entry that passes.
-const KNOWN_DEVIATIONS: &[(&str, &str, &str)] = &[
-    ("fmi2GetStatus", "called in error", STATUS_IN_ERROR),
-    ("fmi2GetRealStatus", "called in error", STATUS_IN_ERROR),
-    ("fmi2GetIntegerStatus", "called in error", STATUS_IN_ERROR),
-    ("fmi2GetBooleanStatus", "called in error", STATUS_IN_ERROR),
-    ("fmi2GetStringStatus", "called in error", STATUS_IN_ERROR),
-];
+const KNOWN_DEVIATIONS: &[(&str, &str, &str)] = &[];
 
 // ------------------------------------------------------------------------------------------
 // The sweep

@@ -85,8 +85,8 @@ unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
 
 /// Runs `f` on the instance behind `c`: null check, panic barrier, allowed-state guard,
 /// status and log line. What a failure does to the instance is its [`Escalation`]: errors
-/// move it to Terminated (as the Reference FMUs do); an illegal call sequence and a
-/// discarded step leave it where it was.
+/// move it to the FMI error state; an illegal call sequence and a discarded step leave it
+/// where it was.
 unsafe fn call(c: fmi2Component, function: &str, mask: u32, f: impl FnOnce(&mut Instance) -> Result<(), Failure>) -> fmi2Status {
     let Some(inst) = instance(c) else { return fmi2Error };
     let r = catch_unwind(AssertUnwindSafe(|| {
@@ -97,14 +97,14 @@ unsafe fn call(c: fmi2Component, function: &str, mask: u32, f: impl FnOnce(&mut 
         Ok(Ok(())) => fmi2OK,
         Ok(Err(fail)) => {
             inst.log(fail.status, &fail.message);
-            if fail.escalation == Escalation::Terminate {
-                inst.state = State::Terminated;
+            if fail.escalation == Escalation::ErrorState {
+                inst.state = State::Error;
             }
             status_code(fail.status)
         }
         Err(_) => {
             inst.log(Status::Fatal, &format!("{function}: internal error (panic caught); the instance cannot be used any more"));
-            inst.state = State::Terminated;
+            inst.state = State::Error;
             fmi2Fatal
         }
     }
@@ -418,7 +418,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *con
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *mut fmi2Real) -> fmi2Status {
-    call(c, "fmi2GetRealOutputDerivatives", st::STATUS, |_| Err(Failure::error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)")))
+    call(c, "fmi2GetRealOutputDerivatives", st::GET_DERIVATIVES, |_| Err(Failure::error("fmi2GetRealOutputDerivatives: not supported (maxOutputDerivativeOrder = 0)")))
 }
 
 #[no_mangle]

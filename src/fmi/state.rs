@@ -59,6 +59,7 @@ pub fn encode(snap: &Snapshot, guid: &str) -> Vec<u8> {
         State::StepComplete => 3,
         State::StepFailed => 4,
         State::Terminated => 5,
+        State::Error => 6,
     });
     b.extend_from_slice(&snap.start_time.to_le_bytes());
     b.extend_from_slice(&snap.time.to_le_bytes());
@@ -172,6 +173,7 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
         3 => State::StepComplete,
         4 => State::StepFailed,
         5 => State::Terminated,
+        6 => State::Error,
         x => return Err(format!("FMU state: bad state code {x}")),
     };
     let start_time = r.f64()?;

@@ -23,15 +23,20 @@ pub enum State {
     StepComplete = 1 << 5,
     StepFailed = 1 << 7,
     Terminated = 1 << 9,
+    /// The FMI "error" state, after an fmi2Error or fmi2Fatal: only fmi2Reset,
+    /// fmi2FreeInstance, the FMU-state functions and the getters (for debugging) are allowed.
+    Error = 1 << 10,
 }
 
 /// Any state.
-pub const ANY: u32 = State::Instantiated as u32 | State::InitializationMode as u32 | State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
+pub const ANY: u32 = State::Instantiated as u32 | State::InitializationMode as u32 | State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32 | State::Error as u32;
 /// fmi2SetReal/Integer/Boolean/String, fmi2SetRealInputDerivatives.
 pub const SET_INPUTS: u32 = State::Instantiated as u32 | State::InitializationMode as u32 | State::StepComplete as u32;
 /// fmi2GetReal/Integer/Boolean/String, fmi2GetDirectionalDerivative.
-pub const GET_VALUES: u32 = State::InitializationMode as u32 | State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
-/// fmi2GetStatus and its typed variants, fmi2GetRealOutputDerivatives.
+pub const GET_VALUES: u32 = State::InitializationMode as u32 | State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32 | State::Error as u32;
+/// fmi2GetRealOutputDerivatives.
+pub const GET_DERIVATIVES: u32 = State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32 | State::Error as u32;
+/// fmi2GetStatus and its typed variants.
 pub const STATUS: u32 = State::StepComplete as u32 | State::StepFailed as u32 | State::Terminated as u32;
 /// fmi2DoStep.
 pub const DO_STEP: u32 = State::StepComplete as u32;
@@ -47,8 +52,8 @@ pub const TERMINATE: u32 = State::StepComplete as u32 | State::StepFailed as u32
 pub enum Escalation {
     /// The call was refused and changed nothing (an illegal call sequence, a discarded step).
     KeepState,
-    /// The instance can no longer be trusted: it moves to Terminated (as the Reference FMUs do).
-    Terminate,
+    /// The instance can no longer be trusted: it moves to the error state.
+    ErrorState,
 }
 
 /// A failed call: its status, what it does to the instance, and the message to log.
@@ -60,13 +65,17 @@ pub struct Failure {
 }
 
 impl Failure {
-    /// fmi2Error; the instance moves to Terminated.
+    /// fmi2Error; the instance moves to the error state.
     pub fn error(m: impl Into<String>) -> Failure {
-        Failure { status: Status::Error, escalation: Escalation::Terminate, message: m.into() }
+        Failure { status: Status::Error, escalation: Escalation::ErrorState, message: m.into() }
     }
     /// fmi2Error for a call in a state that does not allow it; the state is kept.
     pub fn illegal_call(function: &str, state: State) -> Failure {
-        Failure { status: Status::Error, escalation: Escalation::KeepState, message: format!("{function}: Illegal call sequence (the instance is {state:?}).") }
+        let message = match state {
+            State::Error => format!("{function}: Illegal call sequence (the instance is in the error state after an earlier fmi2Error or fmi2Fatal: only fmi2Reset, fmi2FreeInstance, the FMU-state functions and the getters are allowed)."),
+            _ => format!("{function}: Illegal call sequence (the instance is {state:?})."),
+        };
+        Failure { status: Status::Error, escalation: Escalation::KeepState, message }
     }
     /// fmi2Discard: the request could not be served, the instance is as it was.
     pub fn discard(m: impl Into<String>) -> Failure {
