@@ -396,3 +396,32 @@ fn logging_on_is_honoured() {
     assert!(info_on >= 2, "instantiation and initialisation are logged");
     assert_eq!((err_off, err_on), (1, 1));
 }
+
+#[test]
+fn outputs_read_in_initialization_mode_follow_a_later_parameter_change() {
+    // issue 13 (a): a first fmi2GetReal computes the initial outputs; a parameter set after
+    // it (initial_state, inertial_loads) must be seen by the next read, exactly as if it had
+    // been set first
+    let enter = |f: &Fmu| unsafe {
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+    };
+    let tip = VR_TIP_DISP + 2;
+    for (vr, value) in [(VR_INITIAL_STATE, 1), (VR_PROJECTION, 2)] {
+        let f = instantiate(&guid()).unwrap();
+        enter(&f);
+        assert_eq!(set(&f, VR_HUB_OMEGA + 2, 44.4), fmi2OK);
+        assert_eq!(set(&f, aero_force_z(9), 800.0), fmi2OK);
+        let first = get(&f, tip);
+        assert_eq!(unsafe { fmi2SetInteger(f.c, &vr, 1, &value) }, fmi2OK);
+        let after = get(&f, tip);
+        let fresh = instantiate(&guid()).unwrap();
+        assert_eq!(unsafe { fmi2SetInteger(fresh.c, &vr, 1, &value) }, fmi2OK);
+        enter(&fresh);
+        assert_eq!(set(&fresh, VR_HUB_OMEGA + 2, 44.4), fmi2OK);
+        assert_eq!(set(&fresh, aero_force_z(9), 800.0), fmi2OK);
+        let expected = get(&fresh, tip);
+        assert!(first != expected, "vr {vr}: the parameter should change the initial tip deflection ({first})");
+        assert_eq!(after, expected, "vr {vr}: stale output after the parameter change");
+    }
+}

@@ -265,10 +265,22 @@ impl Instance {
         Ok(())
     }
 
-    /// Sets a parameter through the one range check of `Params::set`.
+    /// Sets a parameter through the one range check of `Params::set`. A change invalidates
+    /// the outputs (and, before initialisation ends, the initial state computed from the old
+    /// value): the next fmi2GetReal recomputes them.
     fn set_parameter(&mut self, function: &str, r: &Resolved, vr: u32, access: Access, v: Value) -> R<()> {
         match r.slot {
-            Slot::Param(p) if r.def.ty.access() == access => self.params.set(p, &r.name(), v).map_err(|e| Failure::error(format!("{function}: {e}"))),
+            Slot::Param(p) if r.def.ty.access() == access => {
+                let before = self.params;
+                self.params.set(p, &r.name(), v).map_err(|e| Failure::error(format!("{function}: {e}")))?;
+                if self.params != before {
+                    self.outputs_valid = false;
+                    if self.state != State::StepComplete {
+                        self.sim_initialised = false;
+                    }
+                }
+                Ok(())
+            }
             _ => Err(Self::wrong_type(function, r, vr)),
         }
     }
