@@ -51,7 +51,7 @@ fn slot(v: &toml::Value, counters: &mut (i64, i64)) -> String {
 fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64)) -> String {
     let int = |k: &str| v.get(k).and_then(|x| x.as_integer()).unwrap_or_else(|| panic!("variables.toml: `{k}` missing in {v:?}"));
     format!(
-        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, feedthrough: {}, slot: {} }},\n",
+        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, slot: {} }},\n",
         s(v, "id").expect("id"),
         s(v, "name").expect("name"),
         int("size"),
@@ -63,7 +63,6 @@ fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64)) -> String 
         opt(s(v, "start")),
         s(v, "description").unwrap_or_default(),
         opt(s(v, "declared_type")),
-        opt(s(v, "feedthrough")),
         slot(v, counters),
     )
 }

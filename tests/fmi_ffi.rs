@@ -425,3 +425,83 @@ fn outputs_read_in_initialization_mode_follow_a_later_parameter_change() {
         assert_eq!(after, expected, "vr {vr}: stale output after the parameter change");
     }
 }
+
+/// Value references of every input and every output of the default FMU.
+fn inputs_and_outputs() -> (Vec<u32>, Vec<u32>) {
+    let ns = common::fmu::stations() as u32;
+    let mut inputs: Vec<u32> = (0..3).flat_map(|k| [VR_HUB_OMEGA + k, VR_HUB_OMEGA_DOT + k, VR_HUB_ACC + k, VR_HUB_GRAVITY + k]).collect();
+    let mut outputs: Vec<u32> = (0..3).flat_map(|k| [VR_ROOT_FORCE + k, VR_ROOT_MOMENT + k, VR_TIP_DISP + k, VR_TIP_ROT + k]).collect();
+    for i in 0..ns {
+        let base = STATION_BASE + STATION_STRIDE * i;
+        inputs.extend((0..3).flat_map(|k| [base + OFF_AERO_FORCE + k, base + OFF_AERO_MOMENT + k]));
+        outputs.extend((0..3).flat_map(|k| [base + OFF_AERO_DISP + k, base + OFF_AERO_VEL + k, base + OFF_AERO_ROT + k]));
+    }
+    (inputs, outputs)
+}
+
+fn read_all(f: &Fmu, vrs: &[u32]) -> Vec<f64> {
+    let mut v = vec![f64::NAN; vrs.len()];
+    assert_eq!(unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) }, fmi2OK);
+    v
+}
+
+/// A perturbation of input `vr` from `x` that the blade can take (a few % of a rotor speed,
+/// an acceleration, or a load per length).
+fn perturbed(x: f64) -> f64 {
+    x + 0.5 + 0.1 * x.abs()
+}
+
+#[test]
+fn declared_dependencies_match_a_perturbation_of_every_input() {
+    // issue 13 (b), (c): at a communication point no output changes when an input is set
+    // (the XML declares dependencies=""); in Initialization Mode every input changes every
+    // initial load and deflection (declared so) and no station velocity (declared none)
+    let (inputs, outputs) = inputs_and_outputs();
+    let base = |f: &Fmu| {
+        assert_eq!(set(f, VR_HUB_OMEGA + 2, 40.0), fmi2OK);
+        assert_eq!(set(f, VR_HUB_GRAVITY + 2, -9.81), fmi2OK);
+        assert_eq!(set(f, aero_force_z(5), 300.0), fmi2OK);
+    };
+    // a communication point after a few steps
+    let f = initialised();
+    base(&f);
+    for n in 0..5 {
+        unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
+    }
+    let before = read_all(&f, &outputs);
+    for &vr in &inputs {
+        let x = get(&f, vr);
+        assert_eq!(set(&f, vr, perturbed(x)), fmi2OK);
+        let after = read_all(&f, &outputs);
+        assert_eq!(after, before, "input vr {vr} set at a communication point changed an output before the next step");
+        assert_eq!(set(&f, vr, x), fmi2OK);
+    }
+    // and the next step sees the inputs: the step after a perturbed one differs
+    assert_eq!(set(&f, aero_force_z(5), 900.0), fmi2OK);
+    unsafe { assert_eq!(fmi2DoStep(f.c, 0.01, 2e-3, 0), fmi2OK) };
+    assert_ne!(read_all(&f, &outputs), before);
+    // Initialization Mode
+    let f = instantiate(&guid()).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+    }
+    base(&f);
+    let reference = read_all(&f, &outputs);
+    let ns = common::fmu::stations() as u32;
+    let is_velocity = |vr: u32| vr >= STATION_BASE && vr < STATION_BASE + STATION_STRIDE * ns && (OFF_AERO_VEL..OFF_AERO_VEL + 3).contains(&((vr - STATION_BASE) % STATION_STRIDE));
+    for &vr in &inputs {
+        let x = get(&f, vr);
+        assert_eq!(set(&f, vr, perturbed(x)), fmi2OK);
+        let after = read_all(&f, &outputs);
+        for ((o, a), b) in outputs.iter().zip(&after).zip(&reference) {
+            if is_velocity(*o) {
+                assert_eq!(a, b, "input vr {vr} changes the initial station velocity vr {o}, declared independent");
+            } else {
+                assert_ne!(a, b, "input vr {vr} does not change the initial output vr {o}, declared dependent");
+            }
+        }
+        assert_eq!(set(&f, vr, x), fmi2OK);
+        assert_eq!(read_all(&f, &outputs), reference, "restoring input vr {vr} does not restore the initial outputs");
+    }
+}

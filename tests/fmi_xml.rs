@@ -14,10 +14,12 @@ struct XmlVar {
     ty: String,
 }
 
-fn parse(xml: &str) -> (Vec<XmlVar>, Vec<(usize, String)>, String) {
+fn parse(xml: &str) -> (Vec<XmlVar>, Vec<(usize, String)>, Vec<(usize, String)>, String) {
     let mut r = Reader::from_str(xml);
     let mut vars = Vec::new();
     let mut outputs = Vec::new();
+    let mut initial = Vec::new();
+    let mut in_initial = false;
     let mut guid = String::new();
     let mut current: Option<XmlVar> = None;
     let mut in_outputs = false;
@@ -43,19 +45,22 @@ fn parse(xml: &str) -> (Vec<XmlVar>, Vec<(usize, String)>, String) {
                         }
                     }
                     b"Outputs" => in_outputs = true,
-                    b"Unknown" if in_outputs => outputs.push((attr("index").unwrap().parse().unwrap(), attr("dependencies").unwrap_or_default())),
+                    b"Unknown" if in_outputs => outputs.push((attr("index").unwrap().parse().unwrap(), attr("dependencies").expect("dependencies declared"))),
+                    b"InitialUnknowns" => in_initial = true,
+                    b"Unknown" if in_initial => initial.push((attr("index").unwrap().parse().unwrap(), attr("dependencies").expect("dependencies declared"))),
                     _ => {}
                 }
             }
             Event::End(e) => match e.name().as_ref() {
                 b"ScalarVariable" => vars.push(current.take().unwrap()),
                 b"Outputs" => in_outputs = false,
+                b"InitialUnknowns" => in_initial = false,
                 _ => {}
             },
             _ => {}
         }
     }
-    (vars, outputs, guid)
+    (vars, outputs, initial, guid)
 }
 
 #[test]
@@ -63,7 +68,7 @@ fn xml_and_value_reference_table_agree() {
     for stations in [1usize, 10, 37] {
         let s: Vec<f64> = (0..stations).map(|i| i as f64).collect();
         let xml = model_description("{guid}", "test", stations, &s);
-        let (vars, outputs, guid) = parse(&xml);
+        let (vars, outputs, initial, guid) = parse(&xml);
         assert_eq!(guid, "{guid}");
         // 12 hub inputs, 12 fixed outputs, 8 parameters, the station count; per station
         // force 3, moment 3, disp 3, vel 3, rot 3, s 1, offset 2
@@ -93,19 +98,21 @@ fn xml_and_value_reference_table_agree() {
         assert_eq!(n_in, 12 + 6 * stations);
         assert_eq!(n_out, 12 + 9 * stations);
         assert_eq!(outputs.len(), n_out);
-        // root loads depend on inputs, deflections do not (no direct feedthrough)
+        // at a communication point no output depends directly on an input (they are the
+        // state's; tests/fmi_ffi.rs perturbs every input to check it); in Initialization Mode
+        // every output depends on every input (the steady initial state), except the station
+        // velocities (zero there)
+        let inputs: Vec<String> = vars.iter().enumerate().filter(|(_, v)| v.causality == "input").map(|(i, _)| (i + 1).to_string()).collect();
         for (idx, deps) in &outputs {
+            assert_eq!(vars[idx - 1].causality, "output");
+            assert!(deps.is_empty(), "{} declares a direct dependency: {deps}", vars[idx - 1].name);
+        }
+        // (the station count and each station's s and offset are calculated parameters)
+        assert_eq!(initial.len(), n_out + 1 + 3 * stations, "every output and calculated parameter is an initial unknown");
+        for (idx, deps) in &initial {
             let v = &vars[idx - 1];
-            assert_eq!(v.causality, "output");
-            if v.name.starts_with("root.") {
-                assert!(!deps.is_empty(), "{} should list its feedthrough", v.name);
-                for d in deps.split_whitespace() {
-                    let i: usize = d.parse().unwrap();
-                    assert_eq!(vars[i - 1].causality, "input");
-                }
-            } else {
-                assert!(deps.is_empty(), "{} has no direct feedthrough", v.name);
-            }
+            let want = if v.causality == "output" && !v.name.contains("].vel[") { inputs.join(" ") } else { String::new() };
+            assert_eq!(deps, &want, "{}", v.name);
         }
         // references outside the table are refused
         assert!(resolve(0, stations).is_none());

@@ -52,8 +52,6 @@ pub struct VarDef {
     pub start: Option<&'static str>,
     pub description: &'static str,
     pub declared_type: Option<&'static str>,
-    /// Direct feedthrough of an output: "force" (hub inputs and aero forces), "all".
-    pub feedthrough: Option<&'static str>,
     /// What its first component addresses (derived by build.rs).
     pub slot: SlotDef,
 }

@@ -125,24 +125,23 @@ pub fn model_description(guid: &str, description: &str, stations: usize, station
         let _ = writeln!(x, "      <{}{attrs}/>\n    </ScalarVariable>", d.ty.xml_element());
     }
     x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    let index_of = |pred: &dyn Fn(&Scalar) -> bool| -> Vec<usize> { vars.iter().enumerate().filter(|(_, s)| pred(s)).map(|(i, _)| i + 1).collect() };
-    let hub_and_forces = index_of(&|s| s.def.causality == "input" && (s.def.id.starts_with("HUB") || s.def.id == "AERO_FORCE"));
-    let all_inputs = index_of(&|s| s.def.causality == "input");
-    let deps = |s: &Scalar| -> String {
-        let list = match s.def.feedthrough {
-            Some("force") => &hub_and_forces,
-            Some("all") => &all_inputs,
-            _ => return String::new(),
-        };
-        list.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
-    };
+    // Dependencies (README, "The FMU"): at a communication point every output is a
+    // function of the state the last fmi2DoStep reached (evaluated with the inputs held over
+    // that step), so setting an input there changes no output until the next step: no output
+    // depends directly on an input. In Initialization Mode the outputs are those of the
+    // initial state, the steady deflection under the inputs set (initial_state = steady): the
+    // loads and deflections depend on every input, declared in full (conservative for
+    // initial_state = rest); the station velocities are zero there whatever the inputs.
+    let all_inputs: Vec<String> = vars.iter().enumerate().filter(|(_, s)| s.def.causality == "input").map(|(i, _)| (i + 1).to_string()).collect();
+    let all_inputs = all_inputs.join(" ");
     x.push_str("    <Outputs>\n");
-    for (i, s) in vars.iter().enumerate().filter(|(_, s)| s.def.causality == "output") {
-        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies="{}"/>"#, i + 1, deps(s));
+    for (i, _) in vars.iter().enumerate().filter(|(_, s)| s.def.causality == "output") {
+        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies=""/>"#, i + 1);
     }
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
     for (i, s) in vars.iter().enumerate().filter(|(_, s)| s.def.causality == "output" || s.def.causality == "calculatedParameter") {
-        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies="{}"/>"#, i + 1, deps(s));
+        let deps = if s.def.causality == "output" && s.def.id != "AERO_VEL" { all_inputs.as_str() } else { "" };
+        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies="{deps}"/>"#, i + 1);
     }
     x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
     x
