@@ -420,9 +420,9 @@ fn allowed_outcome(f: Func, st: St) -> Want {
         ExitInitializationMode => Want::ok("StepComplete"),
         Terminate => Want::ok("Terminated"),
         Reset => Want::ok("Instantiated"),
-        // not provided: providesDirectionalDerivative = false, canInterpolateInputs = false,
-        // maxOutputDerivativeOrder = 0; an error, so the error state afterwards
-        GetDirectionalDerivative | SetRealInputDerivatives | GetRealOutputDerivatives => Want::error(&[f.name()], "error state"),
+        // not provided: providesDirectionalDerivative = false, maxOutputDerivativeOrder = 0;
+        // an error, so the error state afterwards
+        GetDirectionalDerivative | GetRealOutputDerivatives => Want::error(&[f.name()], "error state"),
         // "If a status is required which cannot be retrieved by the slave it returns fmi2Discard"
         GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => Want::ok_or_discard(st.imp()),
         _ => Want::ok(st.imp()),

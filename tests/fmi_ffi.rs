@@ -505,3 +505,65 @@ fn declared_dependencies_match_a_perturbation_of_every_input() {
         assert_eq!(read_all(&f, &outputs), reference, "restoring input vr {vr} does not restore the initial outputs");
     }
 }
+
+/// Root flap force, root lag moment and tip flap deflection every 10 ms of a 1 − cos flap
+/// gust (q₀ on every station, length T) at 44.4 rad/s, communication step `comm`, internal
+/// step 0.1 ms; with `derivatives` the gust's first and second derivatives are given at every
+/// communication point (fmi2SetRealInputDerivatives).
+fn gust_run(comm: f64, derivatives: bool) -> Vec<[f64; 3]> {
+    let (q0, gust, end) = (2000.0, 0.4, 0.6);
+    let q = |t: f64| if t < gust { 0.5 * q0 * (1.0 - (2.0 * std::f64::consts::PI * t / gust).cos()) } else { 0.0 };
+    let dq = |t: f64| if t < gust { q0 * std::f64::consts::PI / gust * (2.0 * std::f64::consts::PI * t / gust).sin() } else { 0.0 };
+    let ddq = |t: f64| if t < gust { 2.0 * q0 * (std::f64::consts::PI / gust).powi(2) * (2.0 * std::f64::consts::PI * t / gust).cos() } else { 0.0 };
+    let f = instantiate(&guid()).unwrap();
+    let ns = common::fmu::stations();
+    unsafe {
+        assert_eq!(fmi2SetReal(f.c, &VR_H_MAX, 1, &1e-4), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+        assert_eq!(set(&f, VR_HUB_OMEGA + 2, 44.4), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK);
+    }
+    let steps = (end / comm).round() as usize;
+    let every = (0.01 / comm).round() as usize;
+    let mut out = Vec::new();
+    for n in 0..steps {
+        let t = n as f64 * comm;
+        for i in 0..ns {
+            assert_eq!(set(&f, aero_force_z(i), q(t)), fmi2OK);
+            if derivatives {
+                let vr = aero_force_z(i);
+                let (orders, values) = ([1, 2], [dq(t), ddq(t)]);
+                assert_eq!(unsafe { fmi2SetRealInputDerivatives(f.c, [vr, vr].as_ptr(), 2, orders.as_ptr(), values.as_ptr()) }, fmi2OK);
+            }
+        }
+        assert_eq!(unsafe { fmi2DoStep(f.c, t, comm, 0) }, fmi2OK);
+        if (n + 1) % every == 0 {
+            out.push([get(&f, VR_ROOT_FORCE + 2), get(&f, VR_ROOT_MOMENT + 2), get(&f, VR_TIP_DISP + 2)]);
+        }
+    }
+    out
+}
+
+#[test]
+fn input_derivatives_make_a_long_communication_step_follow_a_smooth_gust() {
+    // issue 13: held inputs at a 10 ms step err by several % of peak on a 1 − cos gust; with
+    // the derivatives the inputs are interpolated over the step and the run follows the
+    // converged solution within 0.2 %. The converged solution: the 0.1 ms run with
+    // derivatives, which the 0.1 ms run with held inputs approaches to its own (100× smaller)
+    // hold error
+    let reference = gust_run(1e-4, true);
+    let fine_held = gust_run(1e-4, false);
+    let held = gust_run(1e-2, false);
+    let interpolated = gust_run(1e-2, true);
+    assert_eq!(reference.len(), held.len());
+    for (k, name) in ["root.force[3]", "root.moment[3]", "tip.disp[3]"].iter().enumerate() {
+        let peak = reference.iter().fold(0.0f64, |m, r| m.max(r[k].abs()));
+        let err = |run: &[[f64; 3]]| run.iter().zip(&reference).fold(0.0f64, |m, (a, b)| m.max((a[k] - b[k]).abs())) / peak;
+        let (e_fine, e_held, e_interp) = (err(&fine_held), err(&held), err(&interpolated));
+        println!("{name}: peak {peak:.4e}; against the converged run: 0.1 ms held {:.4} %, 10 ms held {:.3} %, 10 ms with derivatives {:.4} %", 100.0 * e_fine, 100.0 * e_held, 100.0 * e_interp);
+        assert!(e_fine < 0.1 * e_held, "{name}: the fine held run ({e_fine}) does not approach the reference");
+        assert!(e_interp < 2e-3, "{name}: {e_interp} of peak with derivatives");
+        assert!(e_held > 3.0 * e_interp, "{name}: held {e_held} is not worse than interpolated {e_interp}: the test could not fail");
+    }
+}

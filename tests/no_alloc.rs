@@ -1,4 +1,6 @@
-//! fmi2DoStep allocates nothing: a counting global allocator around the whole test binary.
+//! fmi2DoStep allocates nothing (also with interpolated inputs), nor do fmi2SetReal,
+//! fmi2SetRealInputDerivatives and fmi2GetReal: a counting global allocator around the
+//! whole test binary.
 #![cfg(target_arch = "x86_64")]
 
 use ffr_blade::fmi::ffi::*;
@@ -56,6 +58,12 @@ fn steps(modal: bool) -> usize {
             fmi2SetReal(c, &vr_w, 1, &w);
             l.iter_mut().for_each(|x| *x = 300.0 * (k as f64 * 0.1).sin());
             fmi2SetReal(c, vr_f.as_ptr(), vr_f.len(), l.as_ptr());
+            if k % 2 == 0 {
+                // interpolated inputs over the step (first and second derivatives)
+                let (orders, d) = ([1; 10], [30.0 * (k as f64 * 0.1).cos(); 10]);
+                assert_eq!(fmi2SetRealInputDerivatives(c, vr_f.as_ptr(), vr_f.len(), orders.as_ptr(), d.as_ptr()), fmi2OK);
+                assert_eq!(fmi2SetRealInputDerivatives(c, vr_f.as_ptr(), vr_f.len(), [2; 10].as_ptr(), d.as_ptr()), fmi2OK);
+            }
             let h = if k % 3 == 0 { 2.5e-3 } else { 1e-3 };
             assert_eq!(fmi2DoStep(c, t, h, 0), fmi2OK);
             fmi2GetReal(c, outs.as_ptr(), outs.len(), vals.as_mut_ptr());

@@ -412,8 +412,12 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(c: fmi2Component, _u: *con
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _nvr: usize, _order: *const fmi2Integer, _value: *const fmi2Real) -> fmi2Status {
-    call(c, "fmi2SetRealInputDerivatives", st::SET_INPUTS, |_| Err(Failure::error("fmi2SetRealInputDerivatives: not supported (canInterpolateInputs = false)")))
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+    call(c, "fmi2SetRealInputDerivatives", st::SET_INPUTS, |inst| {
+        let args = || -> Result<_, Failure> { Ok((slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?)) };
+        let (vrs, orders, values) = args().map_err(|f| f.context("fmi2SetRealInputDerivatives"))?;
+        inst.set_input_derivatives(vrs, orders, values).map_err(|f| f.context("fmi2SetRealInputDerivatives"))
+    })
 }
 
 #[no_mangle]

@@ -32,6 +32,9 @@ pub struct Instance {
     pub time: f64,
     /// The input variables.
     pub inputs: Inputs,
+    /// First and second time derivatives of the inputs over the next communication step
+    /// (fmi2SetRealInputDerivatives), packed like `inputs`; zero after every step.
+    derivatives: [Vec<f64>; 2],
     /// The output variables, valid when `outputs_valid`.
     outputs: Outputs,
     outputs_valid: bool,
@@ -61,6 +64,7 @@ impl Instance {
             start_time: 0.0,
             time: 0.0,
             inputs: Inputs::new(ns, Default::default()),
+            derivatives: [vec![0.0; Inputs::new(ns, Default::default()).len()], vec![0.0; Inputs::new(ns, Default::default()).len()]],
             outputs: Outputs::new(ns),
             outputs_valid: false,
             sim: None,
@@ -188,6 +192,7 @@ impl Instance {
         self.sim_params = None;
         self.sim_initialised = false;
         self.outputs_valid = false;
+        self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
         self.start_time = 0.0;
         self.time = 0.0;
         self.state = State::Instantiated;
@@ -348,6 +353,31 @@ impl Instance {
         Ok(())
     }
 
+    /// fmi2SetRealInputDerivatives: the `order`-th time derivative (1 or 2) of Real inputs,
+    /// used to interpolate them over the next communication step only.
+    pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> R<()> {
+        // checked in full before anything is stored (a refused call changes nothing), then
+        // stored in a second pass (no allocation: the call is made at every step)
+        for ((vr, order), v) in vrs.iter().zip(orders).zip(values) {
+            let r = self.lookup(*vr)?;
+            let Slot::Input(_) = r.slot else {
+                return Err(Failure::error(format!("`{}` (value reference {vr}) is not a Real input", r.name())));
+            };
+            if !(1..=2).contains(order) {
+                return Err(Failure::error(format!("derivative order {order} of `{}` refused: this FMU interpolates with orders 1 and 2", r.name())));
+            }
+            if !v.is_finite() {
+                return Err(Failure::error(format!("`{}` derivative of order {order} = {v} refused: must be finite", r.name())));
+            }
+        }
+        for ((vr, order), v) in vrs.iter().zip(orders).zip(values) {
+            if let Some(Resolved { slot: Slot::Input(i), .. }) = resolve(*vr, self.stations()) {
+                self.derivatives[(*order - 1) as usize][i] = *v;
+            }
+        }
+        Ok(())
+    }
+
     /// fmi2DoStep: advances from the current communication point by h.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), Failure> {
         if !(h.is_finite() && h > 0.0) {
@@ -358,10 +388,27 @@ impl Instance {
             return Err(Failure::error(format!("fmi2DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {} s", self.time)));
         }
         let sim = self.sim.as_mut().ok_or_else(|| Failure::error("fmi2DoStep: not initialised"))?;
-        match sim.step(&self.inputs, h) {
+        let interpolated = self.derivatives.iter().any(|d| d.iter().any(|x| *x != 0.0));
+        let result = if interpolated {
+            // u(t) = u + u̇ (t − t_n) + ½ ü (t − t_n)² over the step
+            let (u, [d1, d2]) = (&self.inputs, &self.derivatives);
+            sim.step_varying(h, &mut |time, buf| {
+                let dt = time - t;
+                buf.copy_from(u);
+                for i in 0..d1.len() {
+                    if d1[i] != 0.0 || d2[i] != 0.0 {
+                        buf.set(i, u.get(i).unwrap_or(0.0) + dt * (d1[i] + 0.5 * dt * d2[i]));
+                    }
+                }
+            })
+        } else {
+            sim.step(&self.inputs, h)
+        };
+        match result {
             Ok(()) => {
                 self.time = t + h;
                 self.outputs_valid = false;
+                self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
                 Ok(())
             }
             Err(e @ (DynamicsError::Diverged { .. } | DynamicsError::Singular(_))) => {
@@ -424,6 +471,7 @@ impl Instance {
         self.start_time = s.start_time;
         self.inputs = inputs;
         self.outputs_valid = false;
+        self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
         match (replacement, &s.sim) {
             (Some(built), Some((x, v, a))) => {
                 if let Some(sim) = built {

@@ -67,6 +67,8 @@ pub struct Simulator {
     factored: Option<(u64, f64)>,
     /// The inputs held over the last step (or since the initialisation).
     inputs: Inputs,
+    /// Scratch inputs of [`Simulator::step_varying`] (allocated once).
+    varying: Inputs,
     /// Outputs as linear maps of the integrator's coordinates.
     out_map: OutputMap,
 }
@@ -115,6 +117,7 @@ impl Simulator {
             stiffness_version: 0,
             factored: None,
             inputs: Inputs::new(ns, HubMotion::default()),
+            varying: Inputs::new(ns, HubMotion::default()),
             model,
             aero,
             options,
@@ -181,47 +184,60 @@ impl Simulator {
     /// Advances by `dt` with the inputs held over the step. On failure the state is left as
     /// it was before the call.
     pub fn step(&mut self, inputs: &Inputs, dt: f64) -> Result<(), DynamicsError> {
+        self.check_inputs(inputs)?;
+        self.step_varying(dt, &mut |_, buf: &mut Inputs| buf.copy_from(inputs))
+    }
+
+    /// Advances by `dt` with inputs that vary over the step: `inputs_at(t, buf)` writes the
+    /// inputs at time t into `buf` (preallocated, of this blade's station count). Each internal
+    /// step of length h from t_k takes them at t_k + (1 − α_f) h, where the generalised-α
+    /// balance is taken (second order for smooth inputs); K and C follow them and the
+    /// iteration matrix is refactorised when K changed. The held inputs afterwards are those
+    /// at the end of the step (for the outputs). On failure the state is left as it was.
+    pub fn step_varying(&mut self, dt: f64, inputs_at: &mut dyn FnMut(f64, &mut Inputs)) -> Result<(), DynamicsError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(DynamicsError::CommunicationStep(dt));
         }
-        self.check_inputs(inputs)?;
-        self.assemble(inputs);
         let nsub = ((dt / self.options.h_max) * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let h = dt / nsub as f64;
-        let version = self.stiffness_version;
-        let refactor = !matches!(&self.factored, Some((v, hh)) if *v == version && *hh == h);
         let p = self.params;
         let limit = 1e6 * self.model.mesh.length.max(1.0);
         let time = self.time;
-        let r = with_form!(self, core, inv, _b => {
-            core.save();
-            let mut run = || -> Result<(), DynamicsError> {
-                if refactor {
-                    core.factor(inv, &p, h)?;
+        with_form!(self, core, _inv, _b => core.save());
+        // (an empty Inputs does not allocate)
+        let mut buf = std::mem::replace(&mut self.varying, Inputs::new(0, HubMotion::default()));
+        let mut run = || -> Result<(), DynamicsError> {
+            for k in 0..nsub {
+                inputs_at(time + (k as f64 + 1.0 - p.af) * h, &mut buf);
+                self.check_inputs(&buf)?;
+                self.assemble(&buf);
+                let version = self.stiffness_version;
+                if !matches!(&self.factored, Some((v, hh)) if *v == version && *hh == h) {
+                    self.factored = None;
+                    with_form!(self, core, inv, _b => core.factor(inv, &p, h))?;
+                    self.factored = Some((version, h));
                 }
-                for _ in 0..nsub {
-                    core.step(inv, &p, h);
-                }
-                let st = &core.state;
-                if !st.x.iter().chain(&st.v).all(|x| x.is_finite() && x.abs() < limit) {
-                    return Err(DynamicsError::Diverged { time, limit });
-                }
-                Ok(())
-            };
-            let r = run();
-            if r.is_err() {
-                core.restore();
+                with_form!(self, core, inv, _b => core.step(inv, &p, h));
             }
-            r
-        });
+            let st = with_form!(self, core, _inv, _b => core.state.x.iter().chain(&core.state.v).all(|x| x.is_finite() && x.abs() < limit));
+            if !st {
+                return Err(DynamicsError::Diverged { time, limit });
+            }
+            inputs_at(time + dt, &mut buf);
+            self.check_inputs(&buf)?;
+            Ok(())
+        };
+        let r = run();
         match r {
             Ok(()) => {
-                self.factored = Some((self.stiffness_version, h));
                 self.time += dt;
-                self.inputs.copy_from(inputs);
+                self.inputs.copy_from(&buf);
+                self.varying = buf;
                 Ok(())
             }
             Err(e) => {
+                self.varying = buf;
+                with_form!(self, core, _inv, _b => core.restore());
                 self.factored = None;
                 Err(e)
             }
