@@ -71,10 +71,8 @@ pub fn field_coefficients(motion: &HubMotion) -> [f64; N_FIELD_BASIS] {
 }
 
 /// Steady rotation about the shaft at speed Ω (rad/s): ω = Ω (sin β_p, 0, cos β_p) in the
-/// coned root frame, and the centripetal acceleration of the root at hub radius e.
+/// coned root frame, and the centripetal acceleration of the root at hub radius e
+/// ([`super::kinematics::root_frame`] of [`super::kinematics::RotorMotion::steady`]).
 pub fn steady_rotation(rotor: &super::blade::Rotor, speed: f64) -> HubMotion {
-    let (sb, cb) = rotor.precone.sin_cos();
-    let omega = speed * Vector3::new(sb, 0.0, cb);
-    let p_root = rotor.hub_radius * Vector3::new(cb, 0.0, -sb);
-    HubMotion { omega, omega_dot: Vector3::zeros(), acc: omega.cross(&omega.cross(&p_root)), gravity: Vector3::zeros() }
+    super::kinematics::root_frame(rotor, &super::kinematics::RotorMotion::steady(rotor, speed)).motion
 }

@@ -13,6 +13,7 @@ pub mod element;
 pub mod ffr;
 pub mod hub;
 pub mod invariants;
+pub mod kinematics;
 pub mod loads;
 pub mod mesh;
 pub mod oracle;

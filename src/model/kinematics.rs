@@ -1,0 +1,104 @@
+//! Rotor kinematics: the motion of the blade-root (floating) frame from what a rotor code
+//! has — shaft speed, azimuth, blade pitch and the motion of the non-rotating hub — and the
+//! blade file's hub radius, precone and pitch. The one derivation used by the analyses
+//! ([`super::hub::steady_rotation`]), the time integration and the FMU's `rotor` mode
+//! (docs/theory.md §2.1, with the figure of the frames in docs/frames.svg).
+//!
+//! Frames, each a rotation of the one before:
+//! - H, the non-rotating hub frame: origin at the hub centre, z up the shaft; it may move
+//!   (fuselage motion: acceleration of its origin, angular velocity and acceleration);
+//! - S, the shaft frame of this blade: H turned about z by the azimuth ψ, x toward the blade;
+//! - C, the coned frame: S turned about −y by the precone β_p (x along the coned blade axis);
+//! - P, the root frame the blade model lives in: C turned about x (the feathering axis) by
+//!   θ − θ_file, the blade pitch θ minus the pitch already built into the blade geometry
+//!   (`Rotor::pitch`, `pitch_deg` of the blade file). Its origin is the blade root, at hub
+//!   radius e along x_S; the feathering axis passes through it.
+
+use super::blade::Rotor;
+use super::hub::HubMotion;
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// The rotor's state as a rotor code knows it (SI units, angles in rad).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RotorMotion {
+    /// Azimuth ψ of this blade, about the hub z axis (rad).
+    pub azimuth: f64,
+    /// Shaft speed Ω = ψ̇ (rad/s) and its rate Ω̇ (rad/s²).
+    pub speed: f64,
+    pub speed_dot: f64,
+    /// Blade pitch θ (total: collective + cyclic, positive leading edge up) and its first
+    /// and second rates.
+    pub pitch: f64,
+    pub pitch_rate: f64,
+    pub pitch_acc: f64,
+    /// Acceleration of the hub centre (m/s²), angular velocity (rad/s) and angular
+    /// acceleration (rad/s²) of the non-rotating hub frame, and gravity (m/s²), all in H.
+    pub hub_acc: Vector3<f64>,
+    pub hub_omega: Vector3<f64>,
+    pub hub_omega_dot: Vector3<f64>,
+    pub gravity: Vector3<f64>,
+}
+
+impl RotorMotion {
+    /// Steady rotation at speed Ω with the blade file's pitch, the hub at rest, no gravity.
+    pub fn steady(rotor: &Rotor, speed: f64) -> RotorMotion {
+        RotorMotion { speed, pitch: rotor.pitch, ..Default::default() }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        [self.azimuth, self.speed, self.speed_dot, self.pitch, self.pitch_rate, self.pitch_acc].iter().all(|x| x.is_finite())
+            && [self.hub_acc, self.hub_omega, self.hub_omega_dot, self.gravity].iter().all(|v| v.iter().all(|x| x.is_finite()))
+    }
+}
+
+/// The root frame's motion and orientation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RootFrame {
+    /// ω, ω̇, a₀ and g in root-frame (P) components: the model's input.
+    pub motion: HubMotion,
+    /// Rotation from P to S components (v_S = R v_P) and from P to H.
+    pub shaft_from_root: Matrix3<f64>,
+    pub hub_from_root: Matrix3<f64>,
+    /// The root point in S (e along x_S) (m).
+    pub root_in_shaft: Vector3<f64>,
+}
+
+/// Rotation about y by the angle a, as a matrix.
+fn rot_y(a: f64) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Vector3::y_axis(), a).matrix()
+}
+fn rot_x(a: f64) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Vector3::x_axis(), a).matrix()
+}
+fn rot_z(a: f64) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Vector3::z_axis(), a).matrix()
+}
+
+/// The root-frame motion of a blade in a rotor in motion `m`.
+pub fn root_frame(rotor: &Rotor, m: &RotorMotion) -> RootFrame {
+    let ez = Vector3::z();
+    let ex = Vector3::x();
+    let r_hs = rot_z(m.azimuth);
+    let r_sc = rot_y(-rotor.precone);
+    let r_cp = rot_x(m.pitch - rotor.pitch);
+    // S: absolute angular velocity and acceleration, S components
+    let w_hub = r_hs.transpose() * m.hub_omega;
+    let w_s = w_hub + m.speed * ez;
+    let a_s = r_hs.transpose() * m.hub_omega_dot - (m.speed * ez).cross(&w_hub) + m.speed_dot * ez;
+    // the root point, fixed in S
+    let r = rotor.hub_radius * ex;
+    let acc_s = r_hs.transpose() * m.hub_acc + a_s.cross(&r) + w_s.cross(&w_s.cross(&r));
+    // C (constant rotation), then P (pitch about x)
+    let (w_c, a_c, acc_c) = (r_sc.transpose() * w_s, r_sc.transpose() * a_s, r_sc.transpose() * acc_s);
+    let w_cp = r_cp.transpose() * w_c;
+    let omega = w_cp + m.pitch_rate * ex;
+    let omega_dot = r_cp.transpose() * a_c - (m.pitch_rate * ex).cross(&w_cp) + m.pitch_acc * ex;
+    let shaft_from_root = r_sc * r_cp;
+    let hub_from_root = r_hs * shaft_from_root;
+    RootFrame {
+        motion: HubMotion { omega, omega_dot, acc: r_cp.transpose() * acc_c, gravity: hub_from_root.transpose() * m.gravity },
+        shaft_from_root,
+        hub_from_root,
+        root_in_shaft: r,
+    }
+}
