@@ -2,7 +2,7 @@
 //! has — shaft speed, azimuth, blade pitch and the motion of the non-rotating hub — and the
 //! blade file's hub radius, precone and pitch. The one derivation used by the analyses
 //! ([`super::hub::steady_rotation`]), the time integration and the FMU's `rotor` mode
-//! (docs/theory.md §2.1, with the figure of the frames in docs/frames.svg).
+//! (docs/theory.md §1, figure docs/frames.svg).
 //!
 //! Frames, each a rotation of the one before:
 //! - H, the non-rotating hub frame: origin at the hub centre, z up the shaft; it may move
