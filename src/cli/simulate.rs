@@ -7,6 +7,7 @@
 //!   (1987) up to nominal over 60 % of the duration, no aerodynamic load.
 
 use crate::sim::{DynamicsOptions, Form, InitialState, Inputs, Outputs, Simulator};
+use crate::model::kinematics::{root_frame, RotorMotion};
 use crate::model::{steady_rotation, Blade, GeometricStiffness, HubMotion, ModelOptions, Projection};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -50,14 +51,8 @@ pub struct Row {
 fn spin_up_motion(blade: &Blade, t: f64, ts: f64) -> HubMotion {
     let ws = blade.rotor.nominal_speed;
     let (w, wd) = if t <= ts { (ws / ts * (t - ts / (2.0 * PI) * (2.0 * PI * t / ts).sin()), ws / ts * (1.0 - (2.0 * PI * t / ts).cos())) } else { (ws, 0.0) };
-    // the same precone/hub-radius geometry as steady rotation, plus the tangential term
-    let mut m = steady_rotation(&blade.rotor, w);
-    let (sb, cb) = blade.rotor.precone.sin_cos();
-    let axis = Vector3::new(sb, 0.0, cb);
-    let p_root = blade.rotor.hub_radius * Vector3::new(cb, 0.0, -sb);
-    m.omega_dot = wd * axis;
-    m.acc += m.omega_dot.cross(&p_root);
-    m
+    let m = RotorMotion { speed: w, speed_dot: wd, ..RotorMotion::steady(&blade.rotor, w) };
+    root_frame(&blade.rotor, &m).motion
 }
 
 /// Runs a scenario; `progress(fraction)` is called now and then.
