@@ -25,10 +25,20 @@ fn camel(id: &str) -> String {
 /// What a variable addresses: inputs and outputs get consecutive packed indices in the order
 /// they are declared (`counter`), parameters the `Param` named after their id, calculated
 /// parameters the `slot` the definition names.
-fn slot(v: &toml::Value, counters: &mut (i64, i64)) -> String {
+fn slot(v: &toml::Value, counters: &mut (i64, i64), rotor: &mut (i64, i64)) -> String {
     let size = v.get("size").and_then(|x| x.as_integer()).unwrap_or(0).max(1);
     let id = s(v, "id").expect("id");
+    let grouped = s(v, "group").as_deref() == Some("rotor");
     match s(v, "causality").expect("causality").as_str() {
+        // the rotor-mode variables (group = "rotor") are the FMU's own, packed apart
+        "input" if grouped => {
+            rotor.0 += size;
+            format!("SlotDef::RotorInput({})", rotor.0 - size)
+        }
+        "output" if grouped => {
+            rotor.1 += size;
+            format!("SlotDef::RotorOutput({})", rotor.1 - size)
+        }
         "input" => {
             counters.0 += size;
             format!("SlotDef::Input({})", counters.0 - size)
@@ -48,7 +58,7 @@ fn slot(v: &toml::Value, counters: &mut (i64, i64)) -> String {
     }
 }
 
-fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64)) -> String {
+fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64), rotor: &mut (i64, i64)) -> String {
     let int = |k: &str| v.get(k).and_then(|x| x.as_integer()).unwrap_or_else(|| panic!("variables.toml: `{k}` missing in {v:?}"));
     format!(
         "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, slot: {} }},\n",
@@ -63,7 +73,7 @@ fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64)) -> String 
         opt(s(v, "start")),
         s(v, "description").unwrap_or_default(),
         opt(s(v, "declared_type")),
-        slot(v, counters),
+        slot(v, counters, rotor),
     )
 }
 
@@ -82,14 +92,15 @@ fn main() {
     let empty = vec![];
     let list = |k: &str| doc.get(k).and_then(|x| x.as_array()).unwrap_or(&empty).clone();
     let mut fixed = (0, 0);
+    let mut rotor = (0, 0);
     out.push_str("pub const VARIABLES: &[VarDef] = &[\n");
     for v in &list("variable") {
-        out.push_str(&var_def(v, false, &mut fixed));
+        out.push_str(&var_def(v, false, &mut fixed, &mut rotor));
     }
     let mut station = (0, 0);
     out.push_str("];\npub const STATION_VARIABLES: &[VarDef] = &[\n");
     for v in &list("station_variable") {
-        out.push_str(&var_def(v, true, &mut station));
+        out.push_str(&var_def(v, true, &mut station, &mut rotor));
     }
     out.push_str("];\n");
     // the packed layouts these declarations imply (checked against sim::signals)
@@ -97,6 +108,8 @@ fn main() {
     writeln!(out, "pub const DECLARED_FIXED_OUTPUTS: usize = {};", fixed.1).unwrap();
     writeln!(out, "pub const DECLARED_STATION_INPUTS: usize = {};", station.0).unwrap();
     writeln!(out, "pub const DECLARED_STATION_OUTPUTS: usize = {};", station.1).unwrap();
+    writeln!(out, "pub const ROTOR_INPUTS: usize = {};", rotor.0).unwrap();
+    writeln!(out, "pub const ROTOR_OUTPUTS: usize = {};", rotor.1).unwrap();
     // the parameters, one variant each
     out.push_str("/// The FMU's parameters, one per `parameter` of variables.toml.\n#[derive(Clone, Copy, Debug, PartialEq, Eq)]\npub enum Param {\n");
     for v in list("variable").iter().filter(|v| s(v, "causality").as_deref() == Some("parameter")) {

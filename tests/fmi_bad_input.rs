@@ -962,9 +962,11 @@ fn unknown_vrs() -> Vec<(u32, &'static str)> {
         (0, "0 (below the first)"),
         (VR_HUB_GRAVITY + 3, "one past hub.gravity"),
         (VR_ROOT_FORCE - 1, "gap before root.force"),
-        (VR_TIP_ROT + 3, "one past tip.rot"),
+        (VR_ROTOR_AZIMUTH - 1, "gap before rotor.azimuth"),
+        (VR_ROTOR_GRAVITY + 3, "one past rotor.gravity"),
+        (VR_SHAFT_MOMENT + 3, "one past shaft.moment"),
         (VR_PROJECTION - 1, "gap before the parameters"),
-        (VR_GEOMETRIC_STIFFNESS + 1, "one past structure.geometric_stiffness"),
+        (VR_HUB_FRAME + 1, "one past hub.frame"),
         (VR_STATIONS - 1, "gap before aero.count"),
         (VR_STATIONS + 1, "one past aero.count"),
         (STATION_BASE - 1, "one before the station block"),
@@ -1297,7 +1299,8 @@ fn g_state_data() -> Vec<Case> {
     assert_eq!(diff.len(), 1, "the state code is one byte: {diff:?}");
     let lay = Layout { state: diff[0] };
     let ns = stations();
-    let n_inputs = 12 + 6 * ns;
+    // the packed inputs, then the rotor-mode inputs
+    let n_inputs = 12 + 6 * ns + ROTOR_INPUTS;
     let start_off = lay.state + 1;
     let time_off = start_off + 8;
     let inputs_off = time_off + 8;
@@ -1346,7 +1349,8 @@ fn g_state_data() -> Vec<Case> {
         fix_checksum(&mut b);
         (format!("{desc} (checksum fixed)"), b)
     };
-    bad.push(fixed("version 3 (an unknown future version)", &|b| b[8..12].copy_from_slice(&3u32.to_le_bytes())));
+    bad.push(fixed("version 4 (an unknown future version)", &|b| b[8..12].copy_from_slice(&4u32.to_le_bytes())));
+    bad.push(fixed("version 2 (before the rotor-mode inputs)", &|b| b[8..12].copy_from_slice(&2u32.to_le_bytes())));
     bad.push(fixed("GUID hash of another FMU", &|b| b[12] ^= 1));
     bad.push(fixed("stations + 1", &|b| b[20..24].copy_from_slice(&(ns as u32 + 1).to_le_bytes())));
     bad.push(fixed("stations 0", &|b| b[20..24].copy_from_slice(&0u32.to_le_bytes())));

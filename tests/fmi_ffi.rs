@@ -567,3 +567,103 @@ fn input_derivatives_make_a_long_communication_step_follow_a_smooth_gust() {
         assert!(e_held > 3.0 * e_interp, "{name}: held {e_held} is not worse than interpolated {e_interp}: the test could not fail");
     }
 }
+
+// ------------------------------------------------------------------------------------------
+// Rotor mode (hub.frame = 2)
+// ------------------------------------------------------------------------------------------
+
+/// An instance in Initialization Mode with `hub.frame` set.
+fn in_init(frame: i32) -> Fmu {
+    let f = instantiate(&guid()).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetInteger(f.c, &VR_HUB_FRAME, 1, &frame), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+    }
+    f
+}
+
+fn run_steps(f: &Fmu, steps: usize, load: impl Fn(usize) -> f64) -> Vec<Vec<f64>> {
+    let (_, outputs) = inputs_and_outputs();
+    unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+    let mut rows = vec![read_all(f, &outputs)];
+    for n in 0..steps {
+        assert_eq!(set(f, aero_force_z(7), load(n)), fmi2OK);
+        unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
+        rows.push(read_all(f, &outputs));
+    }
+    rows
+}
+
+#[test]
+fn rotor_mode_equals_root_mode_fed_the_hand_derived_kinematics() {
+    // default blade: e = 0.4 m, β_p = 2.5°, pitch_deg = 6; constant Ω, a pitch input δ on
+    // top of the file's pitch, gravity down the (vertical) shaft
+    let (w, delta, g) = (44.4, 0.05, 9.81);
+    let (e, b) = (0.4, 2.5f64.to_radians());
+    let load = |n: usize| 800.0 * (n as f64 * 0.2).sin();
+    let rotor = in_init(2);
+    for (vr, v) in [(VR_ROTOR_SPEED, w), (VR_ROTOR_PITCH, delta), (VR_ROTOR_GRAVITY + 2, -g), (VR_ROTOR_AZIMUTH, 0.7)] {
+        assert_eq!(set(&rotor, vr, v), fmi2OK);
+    }
+    let by_rotor = run_steps(&rotor, 60, load);
+    // the same by hand, root frame P = Rx(δ)ᵀ applied to the coned frame's components
+    let (sb, cb, sd, cd) = (b.sin(), b.cos(), delta.sin(), delta.cos());
+    let to_p = |v: [f64; 3]| [v[0], cd * v[1] + sd * v[2], -sd * v[1] + cd * v[2]];
+    let omega = to_p([w * sb, 0.0, w * cb]);
+    let acc = to_p([-w * w * e * cb, 0.0, w * w * e * sb]);
+    let grav = to_p([-g * sb, 0.0, -g * cb]);
+    let root = in_init(1);
+    for k in 0..3u32 {
+        assert_eq!(set(&root, VR_HUB_OMEGA + k, omega[k as usize]), fmi2OK);
+        assert_eq!(set(&root, VR_HUB_ACC + k, acc[k as usize]), fmi2OK);
+        assert_eq!(set(&root, VR_HUB_GRAVITY + k, grav[k as usize]), fmi2OK);
+    }
+    let by_root = run_steps(&root, 60, load);
+    // 1e-9 of each output's peak, and round-off (1e-12 in SI units) for outputs near zero
+    let mut worst = 0.0f64;
+    for j in 0..by_rotor[0].len() {
+        let peak = by_root.iter().fold(0.0f64, |m, r| m.max(r[j].abs()));
+        for (a, r) in by_rotor.iter().zip(&by_root) {
+            worst = worst.max((a[j] - r[j]).abs() / peak.max(1e-300));
+            assert!((a[j] - r[j]).abs() <= 1e-9 * peak + 1e-12, "output {j}: rotor mode {} vs root mode {} (peak {peak})", a[j], r[j]);
+        }
+    }
+    println!("rotor vs root mode: largest difference {worst:.2e} of an output's peak");
+}
+
+#[test]
+fn rotor_mode_root_loads_in_the_shaft_frame_hold_the_centrifugal_force() {
+    // steady rotation: the blade pulls the hub outward along x_S with Ω² ∫ m (e + x cos β_p)
+    // dx (the radius of each particle from the shaft), to within the elastic stretch and the
+    // small in-plane deflection (0.5 %)
+    let w = 44.4;
+    let f = in_init(2);
+    assert_eq!(set(&f, VR_ROTOR_SPEED, w), fmi2OK);
+    let radial = get(&f, VR_SHAFT_FORCE);
+    let vertical_moment_arm = get(&f, VR_SHAFT_FORCE + 2);
+    let blade = ffr_blade::io::default_blade();
+    let model = ffr_blade::model::FfrModel::new(&blade, Default::default());
+    let expected = w * w * (model.total_mass * blade.rotor.hub_radius + model.first_moment.x * blade.rotor.precone.cos());
+    println!("shaft.force[1] = {radial:.1} N, Ω² ∫ m r dx = {expected:.1} N");
+    assert!((radial - expected).abs() < 5e-3 * expected, "shaft.force[1] = {radial} N, Ω² ∫ m r dx = {expected} N");
+    // and the shaft-frame force is the root-frame one turned by the precone and the pitch
+    let (fx, fz) = (get(&f, VR_ROOT_FORCE), get(&f, VR_ROOT_FORCE + 2));
+    // (no pitch input: P = C, so S = Ry(−β_p) P)
+    let b = blade.rotor.precone;
+    assert!((radial - (b.cos() * fx - b.sin() * fz)).abs() < 1e-9 * radial.abs());
+    assert!((vertical_moment_arm - (b.sin() * fx + b.cos() * fz)).abs() < 1e-9 * radial.abs());
+}
+
+#[test]
+fn rotor_mode_refuses_a_pitch_beyond_90_degrees_and_keeps_its_state() {
+    let f = in_init(2);
+    assert_eq!(set(&f, VR_ROTOR_SPEED, 30.0), fmi2OK);
+    assert_eq!(set(&f, VR_ROTOR_PITCH, 0.2), fmi2OK);
+    let m = f.mark();
+    assert_eq!(set(&f, VR_ROTOR_PITCH, 1.6), fmi2Error);
+    assert!(f.since(m).iter().any(|l| l.message.contains("rotor.pitch") && l.message.contains("90")), "{:?}", f.since(m));
+    assert_eq!(get(&f, VR_ROTOR_PITCH), 0.2, "the refused value must not stick");
+    let f = in_init(2);
+    assert_eq!(set(&f, VR_ROTOR_GRAVITY, f64::NAN), fmi2Error);
+}

@@ -10,7 +10,9 @@ use super::config::{self, FmuBlade};
 use super::params::{Params, Value};
 use super::state::{self, Snapshot};
 use super::status::{Failure, State, Status};
-use super::variables::{resolve, Access, Resolved, Slot};
+use super::variables::{resolve, Access, Resolved, Slot, ROTOR_INPUTS, ROTOR_OUTPUTS};
+use crate::model::kinematics::{root_frame, RotorMotion};
+use nalgebra::Vector3;
 use super::xml::LOG_CATEGORIES;
 use crate::model::Damping;
 use crate::sim::{DynamicsError, Inputs, Outputs, Simulator};
@@ -35,6 +37,15 @@ pub struct Instance {
     /// First and second time derivatives of the inputs over the next communication step
     /// (fmi2SetRealInputDerivatives), packed like `inputs`; zero after every step.
     derivatives: [Vec<f64>; 2],
+    /// The rotor-mode inputs (`rotor.*`, hub.frame = 2), in declaration order: azimuth,
+    /// speed, speed_dot, pitch (added to the blade file's), pitch_rate, pitch_acc, hub_acc,
+    /// hub_omega, hub_omega_dot, gravity; and their first and second derivatives.
+    rotor: [f64; ROTOR_INPUTS],
+    rotor_derivatives: [[f64; ROTOR_INPUTS]; 2],
+    /// Root loads in the shaft frame (`shaft.force`, `shaft.moment`), valid with the outputs,
+    /// and the pitch input at the current time they are rotated with.
+    shaft: [f64; ROTOR_OUTPUTS],
+    pitch_now: f64,
     /// The output variables, valid when `outputs_valid`.
     outputs: Outputs,
     outputs_valid: bool,
@@ -65,6 +76,10 @@ impl Instance {
             time: 0.0,
             inputs: Inputs::new(ns, Default::default()),
             derivatives: [vec![0.0; Inputs::new(ns, Default::default()).len()], vec![0.0; Inputs::new(ns, Default::default()).len()]],
+            rotor: [0.0; ROTOR_INPUTS],
+            rotor_derivatives: [[0.0; ROTOR_INPUTS]; 2],
+            shaft: [0.0; ROTOR_OUTPUTS],
+            pitch_now: 0.0,
             outputs: Outputs::new(ns),
             outputs_valid: false,
             sim: None,
@@ -152,6 +167,34 @@ impl Instance {
         Simulator::new(&blade, params.options(blade.rotor.nominal_speed)).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
     }
 
+    /// The rotor motion of the rotor-mode inputs `u` (pitch added to the blade file's).
+    fn rotor_motion(rotor: &crate::model::Rotor, u: &[f64; ROTOR_INPUTS]) -> RotorMotion {
+        let v = |k: usize| Vector3::new(u[k], u[k + 1], u[k + 2]);
+        RotorMotion {
+            azimuth: u[0],
+            speed: u[1],
+            speed_dot: u[2],
+            pitch: rotor.pitch + u[3],
+            pitch_rate: u[4],
+            pitch_acc: u[5],
+            hub_acc: v(6),
+            hub_omega: v(9),
+            hub_omega_dot: v(12),
+            gravity: v(15),
+        }
+    }
+
+    /// The simulator's inputs now: the input variables, with the root motion derived from
+    /// the rotor-mode inputs when hub.frame = 2.
+    fn sim_inputs(&self) -> Inputs {
+        let mut u = self.inputs.clone();
+        if self.params.rotor_frame {
+            let rotor = &self.fmu.blade.rotor;
+            u.motion = root_frame(rotor, &Self::rotor_motion(rotor, &self.rotor)).motion;
+        }
+        u
+    }
+
     /// Builds the simulator if the parameters changed, and (re)initialises it with the
     /// current inputs while in initialisation.
     fn ensure_sim(&mut self) -> R<()> {
@@ -163,8 +206,10 @@ impl Instance {
         }
         if !self.sim_initialised {
             let t0 = self.start_time;
+            let inputs = self.sim_inputs();
             let sim = self.sim.as_mut().ok_or_else(|| Failure::error("no simulator"))?;
-            sim.initialize(t0, &self.inputs).map_err(|e| Failure::error(format!("cannot compute the initial state: {e}")))?;
+            sim.initialize(t0, &inputs).map_err(|e| Failure::error(format!("cannot compute the initial state: {e}")))?;
+            self.pitch_now = self.rotor[3];
             self.time = t0;
             self.sim_initialised = true;
             self.outputs_valid = false;
@@ -193,6 +238,9 @@ impl Instance {
         self.sim_initialised = false;
         self.outputs_valid = false;
         self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
+        self.rotor = [0.0; ROTOR_INPUTS];
+        self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
+        self.pitch_now = 0.0;
         self.start_time = 0.0;
         self.time = 0.0;
         self.state = State::Instantiated;
@@ -212,6 +260,12 @@ impl Instance {
         }
         let Some(sim) = self.sim.as_ref() else { return Ok(()) };
         sim.outputs(&mut self.outputs);
+        // the root loads in the shaft frame: S = Ry(−β_p) Rx(θ − θ_file) P
+        let rotor = &self.fmu.blade.rotor;
+        let m = RotorMotion { pitch: rotor.pitch + self.pitch_now, ..Default::default() };
+        let r = root_frame(rotor, &m).shaft_from_root;
+        let (f, mo) = (r * self.outputs.root_force, r * self.outputs.root_moment);
+        self.shaft = [f.x, f.y, f.z, mo.x, mo.y, mo.z];
         self.outputs_valid = true;
         Ok(())
     }
@@ -236,7 +290,7 @@ impl Instance {
             Slot::StationCount => Value::Integer(self.stations() as i32),
             Slot::StationS(i) => Value::Real(self.fmu.blade.aero.stations[i].s),
             Slot::StationOffset(i, k) => Value::Real(self.fmu.blade.aero.stations[i].offset[k]),
-            Slot::Input(_) | Slot::Output(_) => return Err(Self::wrong_type(function, r, vr)),
+            Slot::Input(_) | Slot::Output(_) | Slot::RotorInput(_) | Slot::RotorOutput(_) => return Err(Self::wrong_type(function, r, vr)),
         })
     }
 
@@ -248,6 +302,11 @@ impl Instance {
                 Slot::Output(i) if r.def.ty.access() == Access::Real => {
                     self.update_outputs()?;
                     self.outputs.get(i).ok_or_else(|| Failure::error(format!("no output {i}")))?
+                }
+                Slot::RotorInput(k) => self.rotor[k],
+                Slot::RotorOutput(k) => {
+                    self.update_outputs()?;
+                    self.shaft[k]
                 }
                 _ => match self.parameter("fmi2GetReal", &r, *vr, Access::Real)? {
                     Value::Real(x) => x,
@@ -307,6 +366,22 @@ impl Instance {
                         }
                     }
                 }
+                Slot::RotorInput(k) => {
+                    if k == 3 && (self.fmu.blade.rotor.pitch + v).abs() >= std::f64::consts::FRAC_PI_2 {
+                        return Err(Failure::error(format!(
+                            "fmi2SetReal: `{}` = {v} rad refused: the blade pitch (with the blade file's {:.4} rad) must stay within ±90°",
+                            r.name(),
+                            self.fmu.blade.rotor.pitch
+                        )));
+                    }
+                    if self.rotor[k] != *v {
+                        self.rotor[k] = *v;
+                        self.outputs_valid = false;
+                        if self.state != State::StepComplete {
+                            self.sim_initialised = false;
+                        }
+                    }
+                }
                 _ => self.set_parameter("fmi2SetReal", &r, *vr, Access::Real, Value::Real(*v))?,
             }
         }
@@ -360,7 +435,7 @@ impl Instance {
         // stored in a second pass (no allocation: the call is made at every step)
         for ((vr, order), v) in vrs.iter().zip(orders).zip(values) {
             let r = self.lookup(*vr)?;
-            let Slot::Input(_) = r.slot else {
+            let (Slot::Input(_) | Slot::RotorInput(_)) = r.slot else {
                 return Err(Failure::error(format!("`{}` (value reference {vr}) is not a Real input", r.name())));
             };
             if !(1..=2).contains(order) {
@@ -371,8 +446,10 @@ impl Instance {
             }
         }
         for ((vr, order), v) in vrs.iter().zip(orders).zip(values) {
-            if let Some(Resolved { slot: Slot::Input(i), .. }) = resolve(*vr, self.stations()) {
-                self.derivatives[(*order - 1) as usize][i] = *v;
+            match resolve(*vr, self.stations()) {
+                Some(Resolved { slot: Slot::Input(i), .. }) => self.derivatives[(*order - 1) as usize][i] = *v,
+                Some(Resolved { slot: Slot::RotorInput(k), .. }) => self.rotor_derivatives[(*order - 1) as usize][k] = *v,
+                _ => {}
             }
         }
         Ok(())
@@ -389,9 +466,12 @@ impl Instance {
         }
         let sim = self.sim.as_mut().ok_or_else(|| Failure::error("fmi2DoStep: not initialised"))?;
         let interpolated = self.derivatives.iter().any(|d| d.iter().any(|x| *x != 0.0));
-        let result = if interpolated {
-            // u(t) = u + u̇ (t − t_n) + ½ ü (t − t_n)² over the step
+        let rotor_mode = self.params.rotor_frame;
+        let result = if interpolated || rotor_mode {
+            // u(t) = u + u̇ (t − t_n) + ½ ü (t − t_n)² over the step; in rotor mode the root
+            // motion of the rotor inputs at t (interpolated alike)
             let (u, [d1, d2]) = (&self.inputs, &self.derivatives);
+            let (rotor, ru, [r1, r2]) = (&self.fmu.blade.rotor, &self.rotor, &self.rotor_derivatives);
             sim.step_varying(h, &mut |time, buf| {
                 let dt = time - t;
                 buf.copy_from(u);
@@ -399,6 +479,10 @@ impl Instance {
                     if d1[i] != 0.0 || d2[i] != 0.0 {
                         buf.set(i, u.get(i).unwrap_or(0.0) + dt * (d1[i] + 0.5 * dt * d2[i]));
                     }
+                }
+                if rotor_mode {
+                    let now: [f64; ROTOR_INPUTS] = std::array::from_fn(|k| ru[k] + dt * (r1[k] + 0.5 * dt * r2[k]));
+                    buf.motion = root_frame(rotor, &Self::rotor_motion(rotor, &now)).motion;
                 }
             })
         } else {
@@ -408,7 +492,10 @@ impl Instance {
             Ok(()) => {
                 self.time = t + h;
                 self.outputs_valid = false;
+                let [r1, r2] = &self.rotor_derivatives;
+                self.pitch_now = self.rotor[3] + h * (r1[3] + 0.5 * h * r2[3]);
                 self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
+                self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
                 Ok(())
             }
             Err(e @ (DynamicsError::Diverged { .. } | DynamicsError::Singular(_))) => {
@@ -431,7 +518,7 @@ impl Instance {
             state: self.state,
             start_time: self.start_time,
             time: self.time,
-            inputs: (0..self.inputs.len()).map(|i| self.inputs.get(i).unwrap_or(0.0)).collect(),
+            inputs: (0..self.inputs.len()).map(|i| self.inputs.get(i).unwrap_or(0.0)).chain(self.rotor).collect(),
             sim,
         }
     }
@@ -443,7 +530,7 @@ impl Instance {
 
     /// Decodes state bytes meant for this instance, without applying them.
     pub fn decode(&self, bytes: &[u8]) -> R<Snapshot> {
-        state::decode(bytes, &self.fmu.guid, self.stations(), self.inputs.len()).map_err(Failure::error)
+        state::decode(bytes, &self.fmu.guid, self.stations(), self.inputs.len() + ROTOR_INPUTS).map_err(Failure::error)
     }
 
     /// Restores a serialised state.
@@ -453,8 +540,13 @@ impl Instance {
         // that cannot be applied (a model that cannot be built with the stored parameters,
         // vectors that do not fit it, inputs it refuses) leave it exactly as it was.
         let mut inputs = self.inputs.clone();
-        for (i, x) in s.inputs.iter().enumerate() {
+        let packed = inputs.len();
+        for (i, x) in s.inputs[..packed].iter().enumerate() {
             inputs.set(i, *x);
+        }
+        let rotor: [f64; ROTOR_INPUTS] = std::array::from_fn(|k| s.inputs[packed + k]);
+        if !rotor.iter().all(|x| x.is_finite()) || (self.fmu.blade.rotor.pitch + rotor[3]).abs() >= std::f64::consts::FRAC_PI_2 {
+            return Err(Failure::error("the state's rotor inputs are not finite or its pitch is beyond ±90°"));
         }
         // Some(None): keep the current simulator (same parameters); Some(Some(new)): replace it
         let replacement: Option<Option<Simulator>> = match &s.sim {
@@ -470,6 +562,9 @@ impl Instance {
         self.params = s.params;
         self.start_time = s.start_time;
         self.inputs = inputs;
+        self.rotor = rotor;
+        self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
+        self.pitch_now = rotor[3];
         self.outputs_valid = false;
         self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
         match (replacement, &s.sim) {
@@ -480,7 +575,15 @@ impl Instance {
                 }
                 if let Some(sim) = self.sim.as_mut() {
                     // checked above: neither can fail
-                    sim.set_inputs(&self.inputs).map_err(|e| Failure::error(e.to_string()))?;
+                    let held = {
+                        let mut u = self.inputs.clone();
+                        if self.params.rotor_frame {
+                            let r = &self.fmu.blade.rotor;
+                            u.motion = root_frame(r, &Self::rotor_motion(r, &self.rotor)).motion;
+                        }
+                        u
+                    };
+                    sim.set_inputs(&held).map_err(|e| Failure::error(e.to_string()))?;
                     sim.set_state(s.time, x, v, a).map_err(|e| Failure::error(e.to_string()))?;
                 }
                 self.sim_initialised = true;

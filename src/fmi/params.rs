@@ -24,11 +24,13 @@ pub struct Params {
     pub damping_scale: f64,
     pub initial: InitialState,
     pub geometric_stiffness: GeometricStiffness,
+    /// `hub.frame`: the hub inputs are the root frame's motion (false, 1) or the rotor's (true, 2).
+    pub rotor_frame: bool,
 }
 
 impl Default for Params {
     fn default() -> Self {
-        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady, geometric_stiffness: GeometricStiffness::Full }
+        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady, geometric_stiffness: GeometricStiffness::Full, rotor_frame: false }
     }
 }
 
@@ -69,6 +71,7 @@ impl Params {
             Param::DampingScale => Value::Real(self.damping_scale),
             Param::InitialState => Value::Integer(initial_code(self.initial)),
             Param::GeometricStiffness => Value::Integer(geometric_code(self.geometric_stiffness)),
+            Param::HubFrame => Value::Integer(if self.rotor_frame { 2 } else { 1 }),
         }
     }
 
@@ -110,6 +113,13 @@ impl Params {
                     _ => return Err(format!("{name} = {c}: 1 (full) or 2 (axial)")),
                 }
             }
+            (Param::HubFrame, Value::Integer(c)) => {
+                self.rotor_frame = match c {
+                    1 => false,
+                    2 => true,
+                    _ => return Err(format!("{name} = {c}: 1 (root) or 2 (rotor)")),
+                }
+            }
             // the upper bound (the model's DOF count) is checked when the model is built
             (Param::Modes, Value::Integer(c)) => {
                 range(c >= 1, "must be at least 1", c.to_string())?;
@@ -124,7 +134,7 @@ impl Params {
     /// Every parameter in its range (for parameters read from state bytes).
     pub fn check(&self) -> Result<(), String> {
         let mut copy = *self;
-        for p in [Param::Projection, Param::HMax, Param::RhoInf, Param::Modal, Param::Modes, Param::DampingScale, Param::InitialState, Param::GeometricStiffness] {
+        for p in [Param::Projection, Param::HMax, Param::RhoInf, Param::Modal, Param::Modes, Param::DampingScale, Param::InitialState, Param::GeometricStiffness, Param::HubFrame] {
             copy.set(p, &format!("{p:?}"), self.get(p))?;
         }
         Ok(())

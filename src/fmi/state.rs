@@ -2,8 +2,9 @@
 //!
 //! ```text
 //! magic "FFRBLADE" | version u32 | GUID hash u64 | stations u32 | params (incl. the
-//! geometric-stiffness code since version 2) | state u8
-//! | start time f64 | time f64 | inputs (12 + 6N) f64 | has-sim u8 | m u32 | x, v, a (m f64 each)
+//! geometric-stiffness code since version 2, the hub-frame code since 3) | state u8
+//! | start time f64 | time f64 | inputs (12 + 6N packed, then the 18 rotor-mode inputs; since
+//! version 3) f64 | has-sim u8 | m u32 | x, v, a (m f64 each)
 //! | FNV-1a checksum u64 of everything before
 //! ```
 //! Truncated, corrupt or foreign bytes are refused with a message, never applied. The bytes
@@ -17,7 +18,7 @@ use crate::model::Projection;
 use crate::sim::InitialState;
 
 const MAGIC: &[u8; 8] = b"FFRBLADE";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 const SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// What the state bytes hold: an instance's parameters, state, times, inputs (packed) and
@@ -53,6 +54,7 @@ pub fn encode(snap: &Snapshot, guid: &str) -> Vec<u8> {
     }
     b.push(initial_code(p.initial) as u8);
     b.push(geometric_code(p.geometric_stiffness) as u8);
+    b.push(if p.rotor_frame { 2 } else { 1 });
     b.push(match snap.state {
         State::Instantiated => 1,
         State::InitializationMode => 2,
@@ -122,7 +124,7 @@ impl<'a> Reader<'a> {
 }
 
 /// Decodes and checks state bytes for the FMU with GUID `guid`, `stations` aero stations and
-/// `input_count` packed inputs.
+/// `input_count` inputs (packed, then the rotor-mode inputs).
 pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> Result<Snapshot, String> {
     if bytes.len() < MAGIC.len() + 12 || &bytes[..8] != MAGIC {
         return Err(String::from("these bytes are not an ffr-blade FMU state"));
@@ -167,6 +169,11 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
         2 => GeometricStiffness::Axial,
         x => return Err(format!("FMU state: bad geometric-stiffness code {x}")),
     };
+    let rotor_frame = match r.u8()? {
+        1 => false,
+        2 => true,
+        x => return Err(format!("FMU state: bad hub-frame code {x}")),
+    };
     let state = match r.u8()? {
         1 => State::Instantiated,
         2 => State::InitializationMode,
@@ -178,7 +185,7 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
     };
     let start_time = r.f64()?;
     let time = r.f64()?;
-    let params = Params { projection, h_max, rho_inf, modal, modes, damping_scale, initial, geometric_stiffness };
+    let params = Params { projection, h_max, rho_inf, modal, modes, damping_scale, initial, geometric_stiffness, rotor_frame };
     params.check().map_err(|e| format!("FMU state: solver parameters out of range ({e})"))?;
     let inputs = r.f64s(input_count)?;
     let sim = match r.u8()? {

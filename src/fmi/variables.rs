@@ -63,6 +63,9 @@ pub enum SlotDef {
     Input(usize),
     /// Packed output index (fixed variables) or offset within a station's outputs.
     Output(usize),
+    /// Index into the FMU's rotor-mode inputs / outputs (`group = "rotor"`).
+    RotorInput(usize),
+    RotorOutput(usize),
     Param(Param),
     StationCount,
     StationS,
@@ -90,6 +93,10 @@ pub enum Slot {
     Input(usize),
     /// Index into the packed outputs (`sim::signals::Outputs`).
     Output(usize),
+    /// Index into the instance's rotor-mode inputs (azimuth, speed, …, gravity) and its
+    /// shaft-frame root loads.
+    RotorInput(usize),
+    RotorOutput(usize),
     Param(Param),
     StationCount,
     /// Station i arc length.
@@ -132,6 +139,8 @@ fn slot(def: &VarDef, station: Option<usize>, k: usize) -> Slot {
     match def.slot {
         SlotDef::Input(o) => Slot::Input(input_base + o + k),
         SlotDef::Output(o) => Slot::Output(output_base + o + k),
+        SlotDef::RotorInput(o) => Slot::RotorInput(o + k),
+        SlotDef::RotorOutput(o) => Slot::RotorOutput(o + k),
         SlotDef::Param(p) => Slot::Param(p),
         SlotDef::StationCount => Slot::StationCount,
         SlotDef::StationS => Slot::StationS(station.unwrap_or(0)),
