@@ -16,15 +16,11 @@ os.makedirs(out_dir, exist_ok=True)
 md = fmpy.read_model_description(fmu)
 n = sum(1 for v in md.modelVariables if v.name.startswith("aero[") and v.name.endswith("].force[3]"))
 s = {v.name: v for v in md.modelVariables}
-# rotor data of the embedded blade (src/io/default_blade.toml): 44.4 rad/s, 2.5 deg precone,
-# root 0.4 m from the shaft: the root-frame inputs of steady rotation
-omega, beta, e, length = 44.4, np.radians(2.5), 0.4, 4.5
-w = omega * np.array([np.sin(beta), 0.0, np.cos(beta)])
-p_root = e * np.array([np.cos(beta), 0.0, -np.sin(beta)])
-acc = np.cross(w, np.cross(w, p_root))
+# rotor mode (hub.frame = 2): the FMU derives the root motion from the shaft speed and the
+# blade file's hub radius, precone and pitch (src/model/kinematics.rs)
 t = np.linspace(0.0, 1.0, 1001)
-names = ["hub.%s[%d]" % (q, k) for q in ("omega", "omega_dot", "acc", "gravity") for k in (1, 2, 3)]
-cols = [np.full_like(t, x) for x in list(w) + [0.0, 0.0, 0.0] + list(acc) + [0.0, 0.0, 0.0]]
+names = ["rotor.speed"]
+cols = [np.full_like(t, 44.4)]
 gust = np.where((t > 0.2) & (t < 0.3), 0.25 * (1 - np.cos(2 * np.pi * (t - 0.2) / 0.1)), 0.0)
 for i in range(1, n + 1):
     r = (i - 0.5) / n  # strip centres
@@ -33,7 +29,7 @@ for i in range(1, n + 1):
     cols += [0 * lift, -0.05 * lift, lift, 0 * lift, 0 * lift, 0 * lift]
 signals = np.array(list(zip(t, *cols)), dtype=[("time", np.double)] + [(nm, np.double) for nm in names])
 outputs = ["root.force[1]", "root.force[3]", "root.moment[1]", "root.moment[2]", "root.moment[3]", "tip.disp[2]", "tip.disp[3]", "tip.rot[1]"]
-res = fmpy.simulate_fmu(fmu, start_time=0.0, stop_time=1.0, output_interval=0.001, input=signals, output=outputs)
+res = fmpy.simulate_fmu(fmu, start_time=0.0, stop_time=1.0, output_interval=0.001, input=signals, output=outputs, start_values={"hub.frame": 2})
 csv = os.path.join(out_dir, "fmu_default.csv")
 fmpy.util.write_csv(csv, res)
 try:
