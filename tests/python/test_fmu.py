@@ -72,6 +72,22 @@ def test_constant_spin_gives_the_centrifugal_root_force(uniform_fmu):
     assert r["root.force[1]"][-1] == pytest.approx(expected, rel=5e-3)
 
 
+def test_rotor_mode_spin_gives_the_centrifugal_force_in_the_shaft_frame(uniform_fmu):
+    # hub.frame = 2: only the shaft speed is given; the FMU derives the root motion from the
+    # blade file's hub radius (no precone, no pitch here), and the shaft-frame radial force
+    # is Ω² ∫ m (e + x) dx like the root-frame one fed by hand above
+    md = fmpy.read_model_description(uniform_fmu)
+    omega = 40.0
+    t = np.array([0.0, 1.0])
+    u = inputs(md, t)
+    u["rotor.speed"] = omega
+    r = fmpy.simulate_fmu(uniform_fmu, stop_time=0.2, step_size=0.002, input=u, output=["root.force[1]", "shaft.force[1]"],
+                          start_values={"hub.frame": 2})
+    expected = omega ** 2 * M * (E * L + L * L / 2)
+    assert r["shaft.force[1]"][-1] == pytest.approx(expected, rel=5e-3)
+    assert r["shaft.force[1]"][-1] == pytest.approx(r["root.force[1]"][-1], rel=1e-12)
+
+
 def test_aero_load_step_settles_to_the_static_deflection(uniform_fmu):
     md = fmpy.read_model_description(uniform_fmu)
     p = 60.0
