@@ -696,3 +696,73 @@ fn rotor_mode_gravity_on_a_horizontal_blade_at_rest_gives_its_weight_and_moment(
         assert!((my - moment).abs() < 1e-6 * moment, "shaft.moment[2] = {my}, W x_cg = {moment}");
     }
 }
+
+/// Resources of an FMU of tests/fixtures/fmu_uniform.toml with `stations` aero stations, and
+/// its GUID.
+fn uniform_resources(tag: &str, stations: usize) -> (std::path::PathBuf, CString) {
+    let dir = std::env::temp_dir().join(format!("ffr-blade-{tag}-{}", std::process::id())).join("resources");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fmu_uniform.toml"), dir.join("fmu_uniform.toml")).unwrap();
+    std::fs::write(dir.join(config::CONFIG_FILE), config::config_text(Some("fmu_uniform.toml"), None, Some(stations))).unwrap();
+    let guid = CString::new(config::load(Some(&dir)).unwrap().guid).unwrap();
+    (dir, guid)
+}
+
+#[test]
+fn a_closed_aeroelastic_loop_diverges_in_torsion_where_the_closed_form_says() {
+    // ../shared/reference/README.md §8: a uniform cantilever (fmu_uniform.toml: L = 5 m,
+    // GJ = 1e4 N·m²) in a uniform flow, strip theory, the aero centre e ahead of the shear
+    // centre: the aero torque per length is e Q (α₀ + φ) with Q = q c a. GJ φ″ + e Q (α₀ + φ) = 0,
+    // φ(0) = 0, φ′(L) = 0 diverges at e Q_D = GJ (π / 2L)², and below it
+    // φ(x) = α₀ [cos(k(L − x)) / cos(kL) − 1], k² = e Q / GJ. The loop is closed through the
+    // FMU's Initialization Mode (the initial outputs are the steady deflection under the
+    // inputs set): the aero partner reads every station's twist and sets its torque, until
+    // the twist stops changing.
+    let (l, gj, e, alpha0, ns) = (5.0, 1.0e4, 0.1, 0.02, 20);
+    let (dir, guid) = uniform_resources("divergence", ns);
+    let q_d = gj * (std::f64::consts::PI / (2.0 * l)).powi(2) / e;
+    let twist_vr = |i: usize| STATION_BASE + STATION_STRIDE * i as u32 + OFF_AERO_ROT;
+    let torque_vr = |i: usize| STATION_BASE + STATION_STRIDE * i as u32 + OFF_AERO_MOMENT;
+    let s_vr = |i: usize| STATION_BASE + STATION_STRIDE * i as u32 + OFF_AERO_S;
+    let closed_loop = |ratio: f64, iterations: usize| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let f = instantiate_at(&guid, &format!("file://{}", dir.display())).unwrap();
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+        }
+        let q = ratio * q_d;
+        let mut twist = vec![0.0; ns];
+        let mut tips = Vec::new();
+        for _ in 0..iterations {
+            for (i, phi) in twist.iter().enumerate() {
+                assert_eq!(set(&f, torque_vr(i), e * q * (alpha0 + phi)), fmi2OK);
+            }
+            twist = (0..ns).map(|i| get(&f, twist_vr(i))).collect();
+            tips.push(twist[ns - 1]);
+        }
+        let s = (0..ns).map(|i| get(&f, s_vr(i))).collect();
+        (s, twist, tips)
+    };
+    // below divergence: the loop converges to the closed form
+    let ratio = 0.5;
+    let (s, twist, tips_below) = closed_loop(ratio, 60);
+    let tips = &tips_below;
+    let k = (e * ratio * q_d / gj).sqrt();
+    let exact = |x: f64| alpha0 * ((k * (l - x)).cos() / (k * l).cos() - 1.0);
+    let tip_exact = exact(s[ns - 1]);
+    assert!((tips[59] - tips[58]).abs() < 1e-9 * tip_exact, "not converged: {:?}", &tips[55..]);
+    for (x, phi) in s.iter().zip(&twist) {
+        assert!((phi - exact(*x)).abs() < 0.01 * tip_exact, "twist {phi} at s = {x}, closed form {}", exact(*x));
+    }
+    println!("q = {ratio} q_D: twist at the outer station {:.6} rad, closed form {tip_exact:.6} rad", twist[ns - 1]);
+    // above divergence: every pass makes the twist larger, without bound
+    let (_, _, tips) = closed_loop(1.2, 40);
+    assert!(tips.windows(2).all(|w| w[1] > w[0]) && tips[39] > 100.0 * alpha0, "above q_D the twist should grow without bound: {:?}", &tips[30..]);
+    // the divergence pressure of the model itself: each pass of the loop multiplies the
+    // remaining error by q / q_D (the loop's operator has the divergence mode's eigenvalue)
+    let d: Vec<f64> = tips_below.windows(2).map(|w| w[1] - w[0]).collect();
+    let r = d[12] / d[11];
+    let q_d_model = ratio * q_d / r;
+    println!("divergence: e Q_D = {:.3} N·m/m from the loop's contraction, closed form {:.3}", e * q_d_model, e * q_d);
+    assert!((q_d_model - q_d).abs() < 5e-3 * q_d, "Q_D = {q_d_model}, closed form {q_d}");
+}
