@@ -215,6 +215,20 @@ fn swept_tip_strip_flap_frequencies_fall_with_sweep() {
         // the steady moments soften what the axial force alone keeps stiff
         assert!(full[3][m] < axial[3][m], "flap {} at 45°: full {} not below axial {}", m + 1, full[3][m], axial[3][m]);
     }
+    // against the independent geometrically exact beam (Exudyn 1.13.6, time domain about the
+    // steady deformed state, 40/80-element extrapolation; tests/peers/swept_strip_exudyn.py,
+    // docs/theory.md §6.1): the 2nd and 3rd out-of-plane modes at 0/15/30/45°
+    let exudyn = [[34.01, 59.50], [32.87, 53.74], [29.67, 46.54], [26.08, 42.96]];
+    for (i, e) in exudyn.iter().enumerate() {
+        for m in 0..2 {
+            let (ours, theirs) = (full[i][m + 1], e[m]);
+            assert!((ours - theirs).abs() < 0.015 * theirs, "sweep {}°, mode {}: {ours} Hz, Exudyn {theirs} Hz", 15 * i, m + 2);
+        }
+        // while the axial force alone misses the sweep's softening by far at 30° and 45°
+        if i >= 2 {
+            assert!(axial[i][1] > 1.1 * e[0], "axial at {}°: {} Hz, Exudyn {}", 15 * i, axial[i][1], e[0]);
+        }
+    }
 }
 
 #[test]
