@@ -65,6 +65,8 @@ impl Instance {
             )));
         }
         let ns = fmu.blade.aero.stations.len();
+        let inputs = Inputs::new(ns, Default::default());
+        let packed = inputs.len();
         let inst = Instance {
             name: name.to_string(),
             log,
@@ -74,8 +76,8 @@ impl Instance {
             params: Params::default(),
             start_time: 0.0,
             time: 0.0,
-            inputs: Inputs::new(ns, Default::default()),
-            derivatives: [vec![0.0; Inputs::new(ns, Default::default()).len()], vec![0.0; Inputs::new(ns, Default::default()).len()]],
+            inputs,
+            derivatives: [vec![0.0; packed], vec![0.0; packed]],
             rotor: [0.0; ROTOR_INPUTS],
             rotor_derivatives: [[0.0; ROTOR_INPUTS]; 2],
             shaft: [0.0; ROTOR_OUTPUTS],
@@ -195,6 +197,27 @@ impl Instance {
         u
     }
 
+    /// An input or parameter changed: the outputs are stale and, before initialisation ends,
+    /// so is the initial state computed from the old value.
+    fn input_changed(&mut self) {
+        self.outputs_valid = false;
+        if self.state != State::StepComplete {
+            self.sim_initialised = false;
+        }
+    }
+
+    /// The input derivatives apply to one step only.
+    fn clear_derivatives(&mut self) {
+        self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
+        self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
+    }
+
+    /// Whether the pitch input `delta` on top of the blade file's keeps the blade pitch
+    /// within ±90°.
+    fn pitch_in_range(&self, delta: f64) -> bool {
+        (self.fmu.blade.rotor.pitch + delta).abs() < std::f64::consts::FRAC_PI_2
+    }
+
     /// Builds the simulator if the parameters changed, and (re)initialises it with the
     /// current inputs while in initialisation.
     fn ensure_sim(&mut self) -> R<()> {
@@ -237,9 +260,8 @@ impl Instance {
         self.sim_params = None;
         self.sim_initialised = false;
         self.outputs_valid = false;
-        self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
+        self.clear_derivatives();
         self.rotor = [0.0; ROTOR_INPUTS];
-        self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
         self.pitch_now = 0.0;
         self.start_time = 0.0;
         self.time = 0.0;
@@ -338,10 +360,7 @@ impl Instance {
                 let before = self.params;
                 self.params.set(p, &r.name(), v).map_err(|e| Failure::error(format!("{function}: {e}")))?;
                 if self.params != before {
-                    self.outputs_valid = false;
-                    if self.state != State::StepComplete {
-                        self.sim_initialised = false;
-                    }
+                    self.input_changed();
                 }
                 Ok(())
             }
@@ -360,14 +379,11 @@ impl Instance {
                 Slot::Input(i) if r.def.ty.access() == Access::Real => {
                     if self.inputs.get(i) != Some(*v) {
                         self.inputs.set(i, *v);
-                        self.outputs_valid = false;
-                        if self.state != State::StepComplete {
-                            self.sim_initialised = false;
-                        }
+                        self.input_changed();
                     }
                 }
                 Slot::RotorInput(k) => {
-                    if k == 3 && (self.fmu.blade.rotor.pitch + v).abs() >= std::f64::consts::FRAC_PI_2 {
+                    if k == 3 && !self.pitch_in_range(*v) {
                         return Err(Failure::error(format!(
                             "fmi2SetReal: `{}` = {v} rad refused: the blade pitch (with the blade file's {:.4} rad) must stay within ±90°",
                             r.name(),
@@ -376,10 +392,7 @@ impl Instance {
                     }
                     if self.rotor[k] != *v {
                         self.rotor[k] = *v;
-                        self.outputs_valid = false;
-                        if self.state != State::StepComplete {
-                            self.sim_initialised = false;
-                        }
+                        self.input_changed();
                     }
                 }
                 _ => self.set_parameter("fmi2SetReal", &r, *vr, Access::Real, Value::Real(*v))?,
@@ -477,11 +490,11 @@ impl Instance {
                 buf.copy_from(u);
                 for i in 0..d1.len() {
                     if d1[i] != 0.0 || d2[i] != 0.0 {
-                        buf.set(i, u.get(i).unwrap_or(0.0) + dt * (d1[i] + 0.5 * dt * d2[i]));
+                        buf.set(i, taylor(u.get(i).unwrap_or(0.0), d1[i], d2[i], dt));
                     }
                 }
                 if rotor_mode {
-                    let now: [f64; ROTOR_INPUTS] = std::array::from_fn(|k| ru[k] + dt * (r1[k] + 0.5 * dt * r2[k]));
+                    let now: [f64; ROTOR_INPUTS] = std::array::from_fn(|k| taylor(ru[k], r1[k], r2[k], dt));
                     buf.motion = root_frame(rotor, &Self::rotor_motion(rotor, &now)).motion;
                 }
             })
@@ -493,9 +506,8 @@ impl Instance {
                 self.time = t + h;
                 self.outputs_valid = false;
                 let [r1, r2] = &self.rotor_derivatives;
-                self.pitch_now = self.rotor[3] + h * (r1[3] + 0.5 * h * r2[3]);
-                self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
-                self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
+                self.pitch_now = taylor(self.rotor[3], r1[3], r2[3], h);
+                self.clear_derivatives();
                 Ok(())
             }
             Err(e @ (DynamicsError::Diverged { .. } | DynamicsError::Singular(_))) => {
@@ -545,7 +557,7 @@ impl Instance {
             inputs.set(i, *x);
         }
         let rotor: [f64; ROTOR_INPUTS] = std::array::from_fn(|k| s.inputs[packed + k]);
-        if !rotor.iter().all(|x| x.is_finite()) || (self.fmu.blade.rotor.pitch + rotor[3]).abs() >= std::f64::consts::FRAC_PI_2 {
+        if !rotor.iter().all(|x| x.is_finite()) || !self.pitch_in_range(rotor[3]) {
             return Err(Failure::error("the state's rotor inputs are not finite or its pitch is beyond ±90°"));
         }
         // Some(None): keep the current simulator (same parameters); Some(Some(new)): replace it
@@ -563,26 +575,18 @@ impl Instance {
         self.start_time = s.start_time;
         self.inputs = inputs;
         self.rotor = rotor;
-        self.rotor_derivatives = [[0.0; ROTOR_INPUTS]; 2];
         self.pitch_now = rotor[3];
         self.outputs_valid = false;
-        self.derivatives.iter_mut().for_each(|d| d.iter_mut().for_each(|x| *x = 0.0));
+        self.clear_derivatives();
         match (replacement, &s.sim) {
             (Some(built), Some((x, v, a))) => {
                 if let Some(sim) = built {
                     self.sim = Some(sim);
                     self.sim_params = Some(self.params);
                 }
+                let held = self.sim_inputs();
                 if let Some(sim) = self.sim.as_mut() {
                     // checked above: neither can fail
-                    let held = {
-                        let mut u = self.inputs.clone();
-                        if self.params.rotor_frame {
-                            let r = &self.fmu.blade.rotor;
-                            u.motion = root_frame(r, &Self::rotor_motion(r, &self.rotor)).motion;
-                        }
-                        u
-                    };
                     sim.set_inputs(&held).map_err(|e| Failure::error(e.to_string()))?;
                     sim.set_state(s.time, x, v, a).map_err(|e| Failure::error(e.to_string()))?;
                 }
@@ -603,4 +607,9 @@ impl Instance {
     pub fn sim_state(&self) -> Option<(&[f64], &[f64], &[f64])> {
         self.sim.as_ref().filter(|_| self.sim_initialised).map(|s| s.state())
     }
+}
+
+/// u + u̇ τ + ½ ü τ²: an input τ into the step from its value and derivatives.
+fn taylor(u: f64, d1: f64, d2: f64, tau: f64) -> f64 {
+    u + tau * (d1 + 0.5 * tau * d2)
 }
