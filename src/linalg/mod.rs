@@ -19,7 +19,7 @@ pub mod small;
 pub use band::{Band, BandLu, SingularPivot};
 pub use dense::{Dense, DenseLu};
 pub use low_rank::LowRank;
-pub use small::{dot, project_rows, tilde};
+pub use small::{add_columns, dot, project_rows, tilde};
 
 /// A square matrix storage the invariants and the integrator work with.
 pub trait Matrix: Clone {

@@ -23,6 +23,17 @@ pub fn tilde(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
+/// out += Σ_c w_c column_c, the columns (each out.len() long) stored one after the other;
+/// zero weights are skipped (most station loads are zero).
+pub fn add_columns(out: &mut [f64], columns: &[f64], weights: impl Iterator<Item = f64>) {
+    let m = out.len();
+    for (c, w) in weights.enumerate() {
+        if w != 0.0 {
+            out.iter_mut().zip(&columns[c * m..(c + 1) * m]).for_each(|(x, b)| *x += w * b);
+        }
+    }
+}
+
 /// Rows (each n long, row-major) times Φ (n × m, column-major): the same rows, m long.
 pub fn project_rows(rows: &[f64], n: usize, phi: &[f64], m: usize) -> Vec<f64> {
     let count = rows.len() / n;

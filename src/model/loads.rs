@@ -151,11 +151,7 @@ impl AeroModel {
     /// The generalised load B l of packed station loads l (6 per station, root frame).
     pub fn project(&self, loads: &[f64]) -> Vec<f64> {
         let mut q = vec![0.0; self.n];
-        for (c, l) in loads.iter().enumerate() {
-            if *l != 0.0 {
-                q.iter_mut().zip(&self.b[c * self.n..(c + 1) * self.n]).for_each(|(a, b)| *a += l * b);
-            }
-        }
+        crate::linalg::add_columns(&mut q, &self.b, loads.iter().copied());
         q
     }
 

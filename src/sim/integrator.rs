@@ -127,14 +127,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// their values.
     pub fn set_loads(&mut self, columns: &[f64], loads: impl Iterator<Item = f64>) {
         self.f.copy_from_slice(&self.f0);
-        let m = self.m;
-        for (col, l) in loads.enumerate() {
-            if l != 0.0 {
-                for (x, b) in self.f.iter_mut().zip(&columns[col * m..(col + 1) * m]) {
-                    *x += l * b;
-                }
-            }
-        }
+        crate::linalg::add_columns(&mut self.f, columns, loads);
     }
 
     /// Factorises S for the step h.
