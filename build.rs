@@ -98,10 +98,12 @@ fn main() {
         out.push_str(&var_def(v, false, &mut fixed, &mut rotor));
     }
     let mut station = (0, 0);
+    let mut station_rotor = (0, 0);
     out.push_str("];\npub const STATION_VARIABLES: &[VarDef] = &[\n");
     for v in &list("station_variable") {
-        out.push_str(&var_def(v, true, &mut station, &mut rotor));
+        out.push_str(&var_def(v, true, &mut station, &mut station_rotor));
     }
+    assert!(station_rotor.0 == 0, "variables.toml: a station variable of group rotor must be an output");
     out.push_str("];\n");
     // the packed layouts these declarations imply (checked against sim::signals)
     writeln!(out, "pub const DECLARED_HUB_INPUTS: usize = {};", fixed.0).unwrap();
@@ -110,6 +112,7 @@ fn main() {
     writeln!(out, "pub const DECLARED_STATION_OUTPUTS: usize = {};", station.1).unwrap();
     writeln!(out, "pub const ROTOR_INPUTS: usize = {};", rotor.0).unwrap();
     writeln!(out, "pub const ROTOR_OUTPUTS: usize = {};", rotor.1).unwrap();
+    writeln!(out, "pub const STATION_ROTOR_OUTPUTS: usize = {};", station_rotor.1).unwrap();
     // the parameters, one variant each
     out.push_str("/// The FMU's parameters, one per `parameter` of variables.toml.\n#[derive(Clone, Copy, Debug, PartialEq, Eq)]\npub enum Param {\n");
     for v in list("variable").iter().filter(|v| s(v, "causality").as_deref() == Some("parameter")) {

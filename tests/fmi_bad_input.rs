@@ -966,13 +966,13 @@ fn unknown_vrs() -> Vec<(u32, &'static str)> {
         (VR_ROTOR_GRAVITY + 3, "one past rotor.gravity"),
         (VR_SHAFT_MOMENT + 3, "one past shaft.moment"),
         (VR_PROJECTION - 1, "gap before the parameters"),
-        (VR_HUB_FRAME + 1, "one past hub.frame"),
+        (VR_AERO_FRAME + 1, "one past aero.frame"),
         (VR_STATIONS - 1, "gap before aero.count"),
         (VR_STATIONS + 1, "one past aero.count"),
         (STATION_BASE - 1, "one before the station block"),
-        (STATION_BASE + OFF_AERO_OFFSET + 2, "unused offset 18 of station 1"),
-        (STATION_BASE + STATION_STRIDE - 1, "unused offset 19 of station 1"),
-        (max + 1, "one past the last (offset 18 of the last station)"),
+        (STATION_BASE + OFF_AERO_SHAFT_NORMAL + 3, "unused offset 30 of station 1"),
+        (STATION_BASE + STATION_STRIDE - 1, "unused offset 39 of station 1"),
+        (max + 1, "one past the last (offset 30 of the last station)"),
         (STATION_BASE + STATION_STRIDE * ns, "station N+1, offset 0"),
         (STATION_BASE + STATION_STRIDE * ns + OFF_AERO_DISP, "station N+1, disp"),
         (0x7fff_ffff, "i32::MAX"),
@@ -1349,7 +1349,8 @@ fn g_state_data() -> Vec<Case> {
         fix_checksum(&mut b);
         (format!("{desc} (checksum fixed)"), b)
     };
-    bad.push(fixed("version 4 (an unknown future version)", &|b| b[8..12].copy_from_slice(&4u32.to_le_bytes())));
+    bad.push(fixed("version 5 (an unknown future version)", &|b| b[8..12].copy_from_slice(&5u32.to_le_bytes())));
+    bad.push(fixed("version 3 (before the aero-frame parameter)", &|b| b[8..12].copy_from_slice(&3u32.to_le_bytes())));
     bad.push(fixed("version 2 (before the rotor-mode inputs)", &|b| b[8..12].copy_from_slice(&2u32.to_le_bytes())));
     bad.push(fixed("GUID hash of another FMU", &|b| b[12] ^= 1));
     bad.push(fixed("stations + 1", &|b| b[20..24].copy_from_slice(&(ns as u32 + 1).to_le_bytes())));

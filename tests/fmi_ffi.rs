@@ -439,6 +439,17 @@ fn inputs_and_outputs() -> (Vec<u32>, Vec<u32>) {
     (inputs, outputs)
 }
 
+/// Value references of every output of an FMU of `ns` stations, the shaft-frame ones too.
+fn inputs_and_outputs_of(ns: u32) -> (Vec<u32>, Vec<u32>) {
+    let mut outputs: Vec<u32> = (0..3).flat_map(|k| [VR_ROOT_FORCE + k, VR_ROOT_MOMENT + k, VR_TIP_DISP + k, VR_TIP_ROT + k, VR_SHAFT_FORCE + k, VR_SHAFT_MOMENT + k]).collect();
+    for i in 0..ns {
+        let base = STATION_BASE + STATION_STRIDE * i;
+        let offs = [OFF_AERO_DISP, OFF_AERO_VEL, OFF_AERO_ROT, OFF_AERO_SHAFT_POS, OFF_AERO_SHAFT_VEL, OFF_AERO_SHAFT_CHORD, OFF_AERO_SHAFT_NORMAL];
+        outputs.extend((0..3).flat_map(|k| offs.map(|o| base + o + k)));
+    }
+    (vec![], outputs)
+}
+
 fn read_all(f: &Fmu, vrs: &[u32]) -> Vec<f64> {
     let mut v = vec![f64::NAN; vrs.len()];
     assert_eq!(unsafe { fmi2GetReal(f.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) }, fmi2OK);
@@ -765,4 +776,148 @@ fn a_closed_aeroelastic_loop_diverges_in_torsion_where_the_closed_form_says() {
     let q_d_model = ratio * q_d / r;
     println!("divergence: e Q_D = {:.3} N·m/m from the loop's contraction, closed form {:.3}", e * q_d_model, e * q_d);
     assert!((q_d_model - q_d).abs() < 5e-3 * q_d, "Q_D = {q_d_model}, closed form {q_d}");
+}
+
+/// Resources of an FMU of the blade `toml` (written as `blade.toml`) with `stations` aero
+/// stations, and its GUID.
+fn blade_resources(tag: &str, toml: &str, stations: usize) -> (std::path::PathBuf, CString) {
+    let dir = std::env::temp_dir().join(format!("ffr-blade-{tag}-{}", std::process::id())).join("resources");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("blade.toml"), toml).unwrap();
+    std::fs::write(dir.join(config::CONFIG_FILE), config::config_text(Some("blade.toml"), None, Some(stations))).unwrap();
+    let guid = CString::new(config::load(Some(&dir)).unwrap().guid).unwrap();
+    (dir, guid)
+}
+
+/// tests/fixtures/fmu_uniform.toml with hub radius 0.5 m, precone 3°, pitch 4°, a built-in
+/// twist from 10° at the root to 0 at the tip and the load points 3 cm ahead of and 1 cm
+/// above the axis.
+fn coned_twisted_uniform() -> String {
+    let base = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fmu_uniform.toml")).unwrap();
+    let t = base.replacen("root = \"cantilevered\"", "root = \"cantilevered\"\nprecone_deg = 3.0\npitch_deg = 4.0", 1).replacen("count = 8", "count = 8\noffset = [0.03, 0.01]", 1);
+    let t = t.replacen("x = 0.0\n", "x = 0.0\ntwist_deg = 10.0\n", 1);
+    assert!(t.contains("precone_deg") && t.contains("offset = [0.03") && t.contains("twist_deg"));
+    t
+}
+
+/// Rotation about x, y by the angle a.
+fn rx(a: f64) -> nalgebra::Matrix3<f64> {
+    *nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), a).matrix()
+}
+fn ry(a: f64) -> nalgebra::Matrix3<f64> {
+    *nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), a).matrix()
+}
+
+fn in_init_at(dir: &std::path::Path, guid: &CStr, hub_frame: i32, aero_frame: i32) -> Fmu {
+    let f = instantiate_at(guid, &format!("file://{}", dir.display())).unwrap();
+    unsafe {
+        assert_eq!(fmi2SetInteger(f.c, &VR_HUB_FRAME, 1, &hub_frame), fmi2OK);
+        assert_eq!(fmi2SetInteger(f.c, &VR_AERO_FRAME, 1, &aero_frame), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+    }
+    f
+}
+
+fn get3(f: &Fmu, vr: u32) -> Vector3<f64> {
+    Vector3::new(get(f, vr), get(f, vr + 1), get(f, vr + 2))
+}
+
+#[test]
+fn rotor_mode_station_motion_in_the_shaft_frame_is_the_root_frame_motion_carried_by_the_rotor() {
+    // Written out by hand for a straight blade: the undeformed load point of a station at
+    // arc length s is (s, 0, 0) + ξ c + η n with the section axes c = (0, cos a, sin a),
+    // n = (0, −sin a, cos a), a = pitch_deg + twist(s); the shaft frame sees the root frame
+    // turned by the pitch input δ about x and by the precone about −y, its origin at e x_S:
+    // ρ = e x_S + Ry(−β_p) Rx(δ) (point + d). The velocity relative to the non-rotating hub is
+    // R (ω × Rᵀρ + v) with ω = Ω z_S + δ̇ x_P in root-frame components, and the deformed chord
+    // and normal are R exp(θ̃) (c, n).
+    let (e, b, pitch, ns) = (0.5, 3f64.to_radians(), 4f64.to_radians(), 8);
+    let (w, delta, delta_rate) = (40.0, 0.05, 0.3);
+    let (dir, guid) = blade_resources("shaft-motion", &coned_twisted_uniform(), ns);
+    let f = in_init_at(&dir, &guid, 2, 1);
+    for (vr, v) in [(VR_ROTOR_SPEED, w), (VR_ROTOR_PITCH, delta), (VR_ROTOR_PITCH_RATE, delta_rate), (VR_ROTOR_AZIMUTH, 1.1)] {
+        assert_eq!(set(&f, vr, v), fmi2OK);
+    }
+    let r = ry(-b) * rx(delta);
+    let omega = r.transpose() * Vector3::new(0.0, 0.0, w) + Vector3::new(delta_rate, 0.0, 0.0);
+    let station = |i: u32, off: u32| STATION_BASE + STATION_STRIDE * i + off;
+    let mut worst: f64 = 0.0;
+    let mut check = |f: &Fmu| {
+        for i in 0..ns as u32 {
+            let s = get(f, station(i, OFF_AERO_S));
+            let a = pitch + 10f64.to_radians() * (1.0 - s / 5.0);
+            let (c, n) = (Vector3::new(0.0, a.cos(), a.sin()), Vector3::new(0.0, -a.sin(), a.cos()));
+            let point = Vector3::new(s, 0.0, 0.0) + 0.03 * c + 0.01 * n;
+            let (d, v, th) = (get3(f, station(i, OFF_AERO_DISP)), get3(f, station(i, OFF_AERO_VEL)), get3(f, station(i, OFF_AERO_ROT)));
+            let rho = Vector3::new(e, 0.0, 0.0) + r * (point + d);
+            let vel = r * (omega.cross(&(r.transpose() * rho)) + v);
+            let turn = nalgebra::Rotation3::new(th);
+            for (vr, want, scale) in [
+                (station(i, OFF_AERO_SHAFT_POS), rho, 5.5),
+                (station(i, OFF_AERO_SHAFT_VEL), vel, w * 5.5),
+                (station(i, OFF_AERO_SHAFT_CHORD), r * (turn * c), 1.0),
+                (station(i, OFF_AERO_SHAFT_NORMAL), r * (turn * n), 1.0),
+            ] {
+                let got = get3(f, vr);
+                let err = (got - want).norm() / scale;
+                worst = worst.max(err);
+                assert!(err < 1e-12, "station {}: vr {vr} = {got:?}, by hand {want:?}", i + 1);
+            }
+        }
+    };
+    // the steady deflection (Initialization Mode), then a load history that sets the blade
+    // vibrating (non-zero elastic velocities)
+    check(&f);
+    unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+    for n in 0..20 {
+        assert_eq!(set(&f, aero_force_z(5), 300.0 * (n as f64 * 0.7).sin()), fmi2OK);
+        unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
+        check(&f);
+    }
+    assert!(get3(&f, station(5, OFF_AERO_VEL)).norm() > 1e-4, "the test needs elastic velocities");
+    println!("shaft-frame station motion: largest difference from the hand derivation {worst:.1e} (of the blade's radius or tip speed)");
+}
+
+#[test]
+fn station_loads_in_the_shaft_frame_act_as_the_same_loads_in_the_root_frame() {
+    // aero.frame = shaft: a load given in S components acts as Rᵀ of it in P (R = Ry(−β_p)
+    // Rx(δ)); the two instances must agree on every output to round-off
+    let (b, delta, ns) = (3f64.to_radians(), 0.08, 8);
+    let (dir, guid) = blade_resources("shaft-loads", &coned_twisted_uniform(), ns);
+    let r = ry(-b) * rx(delta);
+    let load_s = |n: usize| Vector3::new(20.0, -150.0 * (n as f64 * 0.3).cos(), 400.0 + 200.0 * (n as f64 * 0.5).sin());
+    let moment_s = Vector3::new(-12.0, 3.0, 1.0);
+    let run = |aero_frame: i32| -> Vec<Vec<f64>> {
+        let f = in_init_at(&dir, &guid, 2, aero_frame);
+        assert_eq!(set(&f, VR_ROTOR_SPEED, 40.0), fmi2OK);
+        assert_eq!(set(&f, VR_ROTOR_PITCH, delta), fmi2OK);
+        let (_, outputs) = inputs_and_outputs_of(ns as u32);
+        let mut rows = vec![];
+        for n in 0..30 {
+            let (fl, ml) = if aero_frame == 2 { (load_s(n), moment_s) } else { (r.transpose() * load_s(n), r.transpose() * moment_s) };
+            for k in 0..3u32 {
+                assert_eq!(set(&f, STATION_BASE + STATION_STRIDE * 6 + OFF_AERO_FORCE + k, fl[k as usize]), fmi2OK);
+                assert_eq!(set(&f, STATION_BASE + STATION_STRIDE * 6 + OFF_AERO_MOMENT + k, ml[k as usize]), fmi2OK);
+            }
+            if n == 0 {
+                unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+            }
+            unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
+            rows.push(read_all(&f, &outputs));
+        }
+        rows
+    };
+    let (shaft, root) = (run(2), run(1));
+    for j in 0..shaft[0].len() {
+        let peak = root.iter().fold(0.0f64, |m, r| m.max(r[j].abs()));
+        for (a, c) in shaft.iter().zip(&root) {
+            assert!((a[j] - c[j]).abs() <= 1e-10 * peak + 1e-13, "output {j}: aero.frame = shaft {} vs root {} (peak {peak})", a[j], c[j]);
+        }
+    }
+    // and in root mode there is no shaft frame to give loads in
+    let f = in_init_at(&dir, &guid, 1, 2);
+    let m = f.mark();
+    unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2Error) };
+    assert!(f.since(m).iter().any(|l| l.message.contains("aero.frame") && l.message.contains("hub.frame")), "{:?}", f.since(m));
 }

@@ -10,9 +10,9 @@ use super::config::{self, FmuBlade};
 use super::params::{Params, Value};
 use super::state::{self, Snapshot};
 use super::status::{Failure, State, Status};
-use super::variables::{resolve, Access, Resolved, Slot, ROTOR_INPUTS, ROTOR_OUTPUTS};
-use crate::model::kinematics::{root_frame, RotorMotion};
-use nalgebra::Vector3;
+use super::variables::{resolve, Access, Resolved, Slot, ROTOR_INPUTS, ROTOR_OUTPUTS, STATION_ROTOR_OUTPUTS};
+use crate::model::kinematics::{root_frame, RootFrame, RotorMotion};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use super::xml::LOG_CATEGORIES;
 use crate::model::Damping;
 use crate::sim::{DynamicsError, Inputs, Outputs, Simulator};
@@ -42,10 +42,13 @@ pub struct Instance {
     /// hub_omega, hub_omega_dot, gravity; and their first and second derivatives.
     rotor: [f64; ROTOR_INPUTS],
     rotor_derivatives: [[f64; ROTOR_INPUTS]; 2],
-    /// Root loads in the shaft frame (`shaft.force`, `shaft.moment`), valid with the outputs,
-    /// and the pitch input at the current time they are rotated with.
-    shaft: [f64; ROTOR_OUTPUTS],
-    pitch_now: f64,
+    /// The shaft-frame outputs, valid with the outputs: root loads (`shaft.force`,
+    /// `shaft.moment`), then per station `aero[i].shaft_pos`, `shaft_vel`, `shaft_chord`,
+    /// `shaft_normal`.
+    shaft: Vec<f64>,
+    /// The rotor-mode inputs at the time the model stands at (the values set, carried over
+    /// the last step with their derivatives): what the shaft-frame outputs are seen with.
+    rotor_now: [f64; ROTOR_INPUTS],
     /// The output variables, valid when `outputs_valid`.
     outputs: Outputs,
     outputs_valid: bool,
@@ -80,8 +83,8 @@ impl Instance {
             derivatives: [vec![0.0; packed], vec![0.0; packed]],
             rotor: [0.0; ROTOR_INPUTS],
             rotor_derivatives: [[0.0; ROTOR_INPUTS]; 2],
-            shaft: [0.0; ROTOR_OUTPUTS],
-            pitch_now: 0.0,
+            shaft: vec![0.0; ROTOR_OUTPUTS + STATION_ROTOR_OUTPUTS * ns],
+            rotor_now: [0.0; ROTOR_INPUTS],
             outputs: Outputs::new(ns),
             outputs_valid: false,
             sim: None,
@@ -187,14 +190,26 @@ impl Instance {
     }
 
     /// The simulator's inputs now: the input variables, with the root motion derived from
-    /// the rotor-mode inputs when hub.frame = 2.
+    /// the rotor-mode inputs when hub.frame = 2 and the station loads turned from the shaft
+    /// frame when aero.frame = 2.
     fn sim_inputs(&self) -> Inputs {
         let mut u = self.inputs.clone();
         if self.params.rotor_frame {
             let rotor = &self.fmu.blade.rotor;
-            u.motion = root_frame(rotor, &Self::rotor_motion(rotor, &self.rotor)).motion;
+            let frame = root_frame(rotor, &Self::rotor_motion(rotor, &self.rotor));
+            u.motion = frame.motion;
+            if self.params.aero_shaft {
+                loads_to_root(&mut u, &frame.shaft_from_root);
+            }
         }
         u
+    }
+
+    /// The root frame the model stands in now (of the rotor-mode inputs carried to the
+    /// current time; in root mode, a hub at rest with the blade file's pitch).
+    fn frame_now(&self) -> RootFrame {
+        let rotor = &self.fmu.blade.rotor;
+        root_frame(rotor, &Self::rotor_motion(rotor, &self.rotor_now))
     }
 
     /// An input or parameter changed: the outputs are stale and, before initialisation ends,
@@ -221,6 +236,7 @@ impl Instance {
     /// Builds the simulator if the parameters changed, and (re)initialises it with the
     /// current inputs while in initialisation.
     fn ensure_sim(&mut self) -> R<()> {
+        self.params.consistent().map_err(Failure::error)?;
         if self.sim.is_none() || self.sim_params != Some(self.params) {
             let sim = self.build_sim(&self.params)?;
             self.sim = Some(sim);
@@ -232,7 +248,7 @@ impl Instance {
             let inputs = self.sim_inputs();
             let sim = self.sim.as_mut().ok_or_else(|| Failure::error("no simulator"))?;
             sim.initialize(t0, &inputs).map_err(|e| Failure::error(format!("cannot compute the initial state: {e}")))?;
-            self.pitch_now = self.rotor[3];
+            self.rotor_now = self.rotor;
             self.time = t0;
             self.sim_initialised = true;
             self.outputs_valid = false;
@@ -262,7 +278,7 @@ impl Instance {
         self.outputs_valid = false;
         self.clear_derivatives();
         self.rotor = [0.0; ROTOR_INPUTS];
-        self.pitch_now = 0.0;
+        self.rotor_now = [0.0; ROTOR_INPUTS];
         self.start_time = 0.0;
         self.time = 0.0;
         self.state = State::Instantiated;
@@ -282,12 +298,24 @@ impl Instance {
         }
         let Some(sim) = self.sim.as_ref() else { return Ok(()) };
         sim.outputs(&mut self.outputs);
-        // the root loads in the shaft frame: S = Ry(−β_p) Rx(θ − θ_file) P
-        let rotor = &self.fmu.blade.rotor;
-        let m = RotorMotion { pitch: rotor.pitch + self.pitch_now, ..Default::default() };
-        let r = root_frame(rotor, &m).shaft_from_root;
-        let (f, mo) = (r * self.outputs.root_force, r * self.outputs.root_moment);
-        self.shaft = [f.x, f.y, f.z, mo.x, mo.y, mo.z];
+        // the shaft frame: S = Ry(−β_p) Rx(θ − θ_file) P
+        let frame = self.frame_now();
+        let Some(sim) = self.sim.as_ref() else { return Ok(()) };
+        let r = frame.shaft_from_root;
+        let out = &self.outputs;
+        let put = |s: &mut [f64], v: Vector3<f64>| s.copy_from_slice(v.as_slice());
+        put(&mut self.shaft[0..3], r * out.root_force);
+        put(&mut self.shaft[3..6], r * out.root_moment);
+        for j in 0..out.aero_disp.len() {
+            let sf = sim.aero.station_frame(j);
+            let p = frame.point_in_shaft(sf.point + out.aero_disp[j], out.aero_vel[j]);
+            let axes = r * Rotation3::new(out.aero_rot[j]).matrix() * sf.axes;
+            let s = &mut self.shaft[ROTOR_OUTPUTS + STATION_ROTOR_OUTPUTS * j..][..STATION_ROTOR_OUTPUTS];
+            put(&mut s[0..3], p.position);
+            put(&mut s[3..6], p.velocity);
+            put(&mut s[6..9], axes.column(1).into_owned());
+            put(&mut s[9..12], axes.column(2).into_owned());
+        }
         self.outputs_valid = true;
         Ok(())
     }
@@ -485,6 +513,7 @@ impl Instance {
             // motion of the rotor inputs at t (interpolated alike)
             let (u, [d1, d2]) = (&self.inputs, &self.derivatives);
             let (rotor, ru, [r1, r2]) = (&self.fmu.blade.rotor, &self.rotor, &self.rotor_derivatives);
+            let aero_shaft = self.params.aero_shaft;
             sim.step_varying(h, &mut |time, buf| {
                 let dt = time - t;
                 buf.copy_from(u);
@@ -495,7 +524,11 @@ impl Instance {
                 }
                 if rotor_mode {
                     let now: [f64; ROTOR_INPUTS] = std::array::from_fn(|k| taylor(ru[k], r1[k], r2[k], dt));
-                    buf.motion = root_frame(rotor, &Self::rotor_motion(rotor, &now)).motion;
+                    let frame = root_frame(rotor, &Self::rotor_motion(rotor, &now));
+                    buf.motion = frame.motion;
+                    if aero_shaft {
+                        loads_to_root(buf, &frame.shaft_from_root);
+                    }
                 }
             })
         } else {
@@ -506,7 +539,7 @@ impl Instance {
                 self.time = t + h;
                 self.outputs_valid = false;
                 let [r1, r2] = &self.rotor_derivatives;
-                self.pitch_now = taylor(self.rotor[3], r1[3], r2[3], h);
+                self.rotor_now = std::array::from_fn(|k| taylor(self.rotor[k], r1[k], r2[k], h));
                 self.clear_derivatives();
                 Ok(())
             }
@@ -575,7 +608,7 @@ impl Instance {
         self.start_time = s.start_time;
         self.inputs = inputs;
         self.rotor = rotor;
-        self.pitch_now = rotor[3];
+        self.rotor_now = rotor;
         self.outputs_valid = false;
         self.clear_derivatives();
         match (replacement, &s.sim) {
@@ -606,6 +639,13 @@ impl Instance {
     /// Coordinates of the current simulator, if any.
     pub fn sim_state(&self) -> Option<(&[f64], &[f64], &[f64])> {
         self.sim.as_ref().filter(|_| self.sim_initialised).map(|s| s.state())
+    }
+}
+
+/// Turns the station loads of `u` from shaft-frame to root-frame components (v_P = Rᵀ v_S).
+fn loads_to_root(u: &mut Inputs, shaft_from_root: &Matrix3<f64>) {
+    for v in u.aero_force.iter_mut().chain(u.aero_moment.iter_mut()) {
+        *v = shaft_from_root.transpose() * *v;
     }
 }
 

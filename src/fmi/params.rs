@@ -26,11 +26,14 @@ pub struct Params {
     pub geometric_stiffness: GeometricStiffness,
     /// `hub.frame`: the hub inputs are the root frame's motion (false, 1) or the rotor's (true, 2).
     pub rotor_frame: bool,
+    /// `aero.frame`: the station loads are in root-frame (false, 1) or shaft-frame (true, 2)
+    /// components.
+    pub aero_shaft: bool,
 }
 
 impl Default for Params {
     fn default() -> Self {
-        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady, geometric_stiffness: GeometricStiffness::Full, rotor_frame: false }
+        Params { projection: Projection::Complemented, h_max: 1e-3, rho_inf: 0.8, modal: false, modes: 20, damping_scale: 1.0, initial: InitialState::Steady, geometric_stiffness: GeometricStiffness::Full, rotor_frame: false, aero_shaft: false }
     }
 }
 
@@ -72,6 +75,7 @@ impl Params {
             Param::InitialState => Value::Integer(initial_code(self.initial)),
             Param::GeometricStiffness => Value::Integer(geometric_code(self.geometric_stiffness)),
             Param::HubFrame => Value::Integer(if self.rotor_frame { 2 } else { 1 }),
+            Param::AeroFrame => Value::Integer(if self.aero_shaft { 2 } else { 1 }),
         }
     }
 
@@ -120,6 +124,13 @@ impl Params {
                     _ => return Err(format!("{name} = {c}: 1 (root) or 2 (rotor)")),
                 }
             }
+            (Param::AeroFrame, Value::Integer(c)) => {
+                self.aero_shaft = match c {
+                    1 => false,
+                    2 => true,
+                    _ => return Err(format!("{name} = {c}: 1 (root) or 2 (shaft)")),
+                }
+            }
             // the upper bound (the model's DOF count) is checked when the model is built
             (Param::Modes, Value::Integer(c)) => {
                 range(c >= 1, "must be at least 1", c.to_string())?;
@@ -134,8 +145,17 @@ impl Params {
     /// Every parameter in its range (for parameters read from state bytes).
     pub fn check(&self) -> Result<(), String> {
         let mut copy = *self;
-        for p in [Param::Projection, Param::HMax, Param::RhoInf, Param::Modal, Param::Modes, Param::DampingScale, Param::InitialState, Param::GeometricStiffness, Param::HubFrame] {
+        for p in [Param::Projection, Param::HMax, Param::RhoInf, Param::Modal, Param::Modes, Param::DampingScale, Param::InitialState, Param::GeometricStiffness, Param::HubFrame, Param::AeroFrame] {
             copy.set(p, &format!("{p:?}"), self.get(p))?;
+        }
+        self.consistent()
+    }
+
+    /// The rules between parameters (checked when the model is built, whatever order the
+    /// parameters were set in).
+    pub fn consistent(&self) -> Result<(), String> {
+        if self.aero_shaft && !self.rotor_frame {
+            return Err("aero.frame = 2 (shaft) needs hub.frame = 2 (rotor): in root mode the FMU knows no shaft frame".into());
         }
         Ok(())
     }

@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! magic "FFRBLADE" | version u32 | GUID hash u64 | stations u32 | params (incl. the
-//! geometric-stiffness code since version 2, the hub-frame code since 3) | state u8
+//! geometric-stiffness code since version 2, the hub-frame code since 3, the aero-frame
+//! code since 4) | state u8
 //! | start time f64 | time f64 | inputs (12 + 6N packed, then the 18 rotor-mode inputs; since
 //! version 3) f64 | has-sim u8 | m u32 | x, v, a (m f64 each)
 //! | FNV-1a checksum u64 of everything before
@@ -18,7 +19,7 @@ use crate::model::Projection;
 use crate::sim::InitialState;
 
 const MAGIC: &[u8; 8] = b"FFRBLADE";
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
 const SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// What the state bytes hold: an instance's parameters, state, times, inputs (packed) and
@@ -55,6 +56,7 @@ pub fn encode(snap: &Snapshot, guid: &str) -> Vec<u8> {
     b.push(initial_code(p.initial) as u8);
     b.push(geometric_code(p.geometric_stiffness) as u8);
     b.push(if p.rotor_frame { 2 } else { 1 });
+    b.push(if p.aero_shaft { 2 } else { 1 });
     b.push(match snap.state {
         State::Instantiated => 1,
         State::InitializationMode => 2,
@@ -174,6 +176,11 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
         2 => true,
         x => return Err(format!("FMU state: bad hub-frame code {x}")),
     };
+    let aero_shaft = match r.u8()? {
+        1 => false,
+        2 => true,
+        x => return Err(format!("FMU state: bad aero-frame code {x}")),
+    };
     let state = match r.u8()? {
         1 => State::Instantiated,
         2 => State::InitializationMode,
@@ -185,7 +192,7 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
     };
     let start_time = r.f64()?;
     let time = r.f64()?;
-    let params = Params { projection, h_max, rho_inf, modal, modes, damping_scale, initial, geometric_stiffness, rotor_frame };
+    let params = Params { projection, h_max, rho_inf, modal, modes, damping_scale, initial, geometric_stiffness, rotor_frame, aero_shaft };
     params.check().map_err(|e| format!("FMU state: solver parameters out of range ({e})"))?;
     let inputs = r.f64s(input_count)?;
     let sim = match r.u8()? {

@@ -63,7 +63,8 @@ pub enum SlotDef {
     Input(usize),
     /// Packed output index (fixed variables) or offset within a station's outputs.
     Output(usize),
-    /// Index into the FMU's rotor-mode inputs / outputs (`group = "rotor"`).
+    /// Index into the FMU's rotor-mode inputs / outputs (`group = "rotor"`; of a station
+    /// variable: offset within the station's rotor outputs).
     RotorInput(usize),
     RotorOutput(usize),
     Param(Param),
@@ -94,7 +95,8 @@ pub enum Slot {
     /// Index into the packed outputs (`sim::signals::Outputs`).
     Output(usize),
     /// Index into the instance's rotor-mode inputs (azimuth, speed, …, gravity) and its
-    /// shaft-frame root loads.
+    /// shaft-frame outputs: the root loads (ROTOR_OUTPUTS), then STATION_ROTOR_OUTPUTS per
+    /// station (load-point position, velocity, section chord and normal axes).
     RotorInput(usize),
     RotorOutput(usize),
     Param(Param),
@@ -132,15 +134,15 @@ impl Resolved {
 
 /// The slot of component k of `def`, at station i for a station variable.
 fn slot(def: &VarDef, station: Option<usize>, k: usize) -> Slot {
-    let (input_base, output_base) = match station {
-        Some(i) => (HUB_INPUTS + STATION_INPUTS * i, FIXED_OUTPUTS + STATION_OUTPUTS * i),
-        None => (0, 0),
+    let (input_base, output_base, rotor_base) = match station {
+        Some(i) => (HUB_INPUTS + STATION_INPUTS * i, FIXED_OUTPUTS + STATION_OUTPUTS * i, ROTOR_OUTPUTS + STATION_ROTOR_OUTPUTS * i),
+        None => (0, 0, 0),
     };
     match def.slot {
         SlotDef::Input(o) => Slot::Input(input_base + o + k),
         SlotDef::Output(o) => Slot::Output(output_base + o + k),
         SlotDef::RotorInput(o) => Slot::RotorInput(o + k),
-        SlotDef::RotorOutput(o) => Slot::RotorOutput(o + k),
+        SlotDef::RotorOutput(o) => Slot::RotorOutput(rotor_base + o + k),
         SlotDef::Param(p) => Slot::Param(p),
         SlotDef::StationCount => Slot::StationCount,
         SlotDef::StationS => Slot::StationS(station.unwrap_or(0)),

@@ -61,6 +61,29 @@ pub struct RootFrame {
     pub hub_from_root: Matrix3<f64>,
     /// The root point in S (e along x_S) (m).
     pub root_in_shaft: Vector3<f64>,
+    /// Angular velocity of P relative to the non-rotating hub frame H, P components (rad/s):
+    /// Ω about z_S plus the pitch rate about x_P.
+    pub omega_from_hub: Vector3<f64>,
+}
+
+/// A material point of the blade seen from the rotating shaft frame S.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ShaftPoint {
+    /// Position from the hub centre (m), S components.
+    pub position: Vector3<f64>,
+    /// Velocity relative to the non-rotating hub frame H (what the air sees in hover, the
+    /// hub's own translation velocity aside) (m/s), S components.
+    pub velocity: Vector3<f64>,
+}
+
+impl RootFrame {
+    /// The point at `r` from the blade root moving at `v` relative to the root frame (both
+    /// in P components), from the hub centre in S: ρ = e x_S + R r and
+    /// ρ̇|_H = R (ω_P/H × (Rᵀ e x_S + r) + v).
+    pub fn point_in_shaft(&self, r: Vector3<f64>, v: Vector3<f64>) -> ShaftPoint {
+        let rho = self.shaft_from_root.transpose() * self.root_in_shaft + r;
+        ShaftPoint { position: self.root_in_shaft + self.shaft_from_root * r, velocity: self.shaft_from_root * (self.omega_from_hub.cross(&rho) + v) }
+    }
 }
 
 /// Rotation about y by the angle a, as a matrix.
@@ -95,10 +118,12 @@ pub fn root_frame(rotor: &Rotor, m: &RotorMotion) -> RootFrame {
     let omega_dot = r_cp.transpose() * a_c - (m.pitch_rate * ex).cross(&w_cp) + m.pitch_acc * ex;
     let shaft_from_root = r_sc * r_cp;
     let hub_from_root = r_hs * shaft_from_root;
+    let omega_from_hub = r_cp.transpose() * (r_sc.transpose() * (m.speed * ez)) + m.pitch_rate * ex;
     RootFrame {
         motion: HubMotion { omega, omega_dot, acc: r_cp.transpose() * acc_c, gravity: hub_from_root.transpose() * m.gravity },
         shaft_from_root,
         hub_from_root,
         root_in_shaft: r,
+        omega_from_hub,
     }
 }

@@ -38,6 +38,19 @@ pub(crate) struct StationRows {
     pub(crate) disp: SMatrix<f64, 3, 12>,
     /// Section rotation S_rot (3 × 12).
     pub(crate) rot: SMatrix<f64, 3, 12>,
+    /// The undeformed load point and section axes, root frame.
+    pub(crate) frame: StationFrame,
+}
+
+/// Where a station's load point is and how its section is turned before deformation, in
+/// the root frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StationFrame {
+    /// Load point r + u_e (m).
+    pub point: Vector3<f64>,
+    /// Section axes as columns: tangent to the reference axis, chordwise toward the leading
+    /// edge, flapwise normal (built-in twist included).
+    pub axes: Matrix3<f64>,
 }
 
 /// Precomputed aero projection and outputs for a model.
@@ -133,7 +146,8 @@ impl AeroModel {
                 let mut bm = SMatrix::<f64, 3, 6>::zeros();
                 bm.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
                 bm.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-tilde(&u)));
-                StationRows { map: model.map(e), disp: bm * shape, rot: shape.fixed_view::<3, 12>(3, 0).into_owned() }
+                let frame = StationFrame { point: el.point(sig) + u, axes: fr };
+                StationRows { map: model.map(e), disp: bm * shape, rot: shape.fixed_view::<3, 12>(3, 0).into_owned(), frame }
             })
             .collect();
         AeroModel { layout: layout.clone(), n, b, points, rows }
@@ -141,6 +155,11 @@ impl AeroModel {
 
     pub fn station_count(&self) -> usize {
         self.layout.stations.len()
+    }
+
+    /// The undeformed load point and section axes of station j.
+    pub fn station_frame(&self, j: usize) -> StationFrame {
+        self.rows[j].frame
     }
 
     /// The projection matrix B (n × 6N, column-major).
