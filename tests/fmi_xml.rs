@@ -71,9 +71,9 @@ fn xml_and_value_reference_table_agree() {
         let (vars, outputs, initial, guid) = parse(&xml);
         assert_eq!(guid, "{guid}");
         // 12 hub inputs, 18 rotor-mode inputs, 12 fixed outputs, 6 shaft-frame root loads,
-        // 9 parameters, the station count; per station force 3, moment 3, disp 3, vel 3,
-        // rot 3, s 1, offset 2
-        assert_eq!(vars.len(), 12 + 18 + 12 + 6 + 9 + 1 + 18 * stations);
+        // 10 parameters, the station count; per station force 3, moment 3, disp 3, vel 3,
+        // rot 3, s 1, offset 2 and the shaft-frame position, velocity, chord and normal 3 each
+        assert_eq!(vars.len(), 12 + 18 + 12 + 6 + 10 + 1 + 30 * stations);
         let mut seen = std::collections::HashSet::new();
         for v in &vars {
             assert!(seen.insert(v.vr), "value reference {} twice", v.vr);
@@ -97,7 +97,7 @@ fn xml_and_value_reference_table_agree() {
         let n_in = vars.iter().filter(|v| v.causality == "input").count();
         let n_out = vars.iter().filter(|v| v.causality == "output").count();
         assert_eq!(n_in, 12 + 18 + 6 * stations);
-        assert_eq!(n_out, 12 + 6 + 9 * stations);
+        assert_eq!(n_out, 12 + 6 + 21 * stations);
         assert_eq!(outputs.len(), n_out);
         // at a communication point no output depends directly on an input (they are the
         // state's; tests/fmi_ffi.rs perturbs every input to check it); in Initialization Mode
