@@ -683,15 +683,16 @@ fn rotor_mode_refuses_a_pitch_beyond_90_degrees_and_keeps_its_state() {
 fn rotor_mode_gravity_on_a_horizontal_blade_at_rest_gives_its_weight_and_moment() {
     // tests/fixtures/fmu_uniform.toml: 5 m, 7 kg/m, no precone, no pitch. At rest with
     // gravity down the shaft (hub frame), whatever the azimuth, the blade exerts its weight
-    // W = 35 kg · g on the hub and about the root the moment W · 2.5 m (its droop does not
-    // move its particles along the span to first order)
+    // W = 35 kg · g on the hub and about the hub centre the moment W · (0.5 + 2.5) m (hub
+    // radius and mass centre; its droop does not move its particles along the span to
+    // first order)
     let dir = std::env::temp_dir().join(format!("ffr-blade-gravity-{}", std::process::id())).join("resources");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::copy(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fmu_uniform.toml"), dir.join("fmu_uniform.toml")).unwrap();
     std::fs::write(dir.join(config::CONFIG_FILE), config::config_text(Some("fmu_uniform.toml"), None, Some(5))).unwrap();
     let guid = CString::new(config::load(Some(&dir)).unwrap().guid).unwrap();
     let g = 9.81;
-    let (weight, moment) = (35.0 * g, 35.0 * g * 2.5);
+    let (weight, moment) = (35.0 * g, 35.0 * g * 3.0);
     for psi in [0.0, 2.0] {
         let f = instantiate_at(&guid, &format!("file://{}", dir.display())).unwrap();
         unsafe {

@@ -305,7 +305,8 @@ impl Instance {
         let out = &self.outputs;
         let put = |s: &mut [f64], v: Vector3<f64>| s.copy_from_slice(v.as_slice());
         put(&mut self.shaft[0..3], r * out.root_force);
-        put(&mut self.shaft[3..6], r * out.root_moment);
+        // about the hub centre, where the loads of all blades sum to the hub loads
+        put(&mut self.shaft[3..6], r * out.root_moment + frame.root_in_shaft.cross(&(r * out.root_force)));
         for j in 0..out.aero_disp.len() {
             let sf = sim.aero.station_frame(j);
             let p = frame.point_in_shaft(sf.point + out.aero_disp[j], out.aero_vel[j]);
