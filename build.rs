@@ -61,7 +61,7 @@ fn slot(v: &toml::Value, counters: &mut (i64, i64), rotor: &mut (i64, i64)) -> S
 fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64), rotor: &mut (i64, i64)) -> String {
     let int = |k: &str| v.get(k).and_then(|x| x.as_integer()).unwrap_or_else(|| panic!("variables.toml: `{k}` missing in {v:?}"));
     format!(
-        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, description: {:?}, declared_type: {}, slot: {} }},\n",
+        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, min: {}, max: {}, description: {:?}, declared_type: {}, slot: {} }},\n",
         s(v, "id").expect("id"),
         s(v, "name").expect("name"),
         int("size"),
@@ -71,6 +71,8 @@ fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64), rotor: &mu
         s(v, "variability").expect("variability"),
         opt(s(v, "unit")),
         opt(s(v, "start")),
+        opt(s(v, "min")),
+        opt(s(v, "max")),
         s(v, "description").unwrap_or_default(),
         opt(s(v, "declared_type")),
         slot(v, counters, rotor),

@@ -50,6 +50,9 @@ pub struct VarDef {
     pub variability: &'static str,
     pub unit: Option<&'static str>,
     pub start: Option<&'static str>,
+    /// Bounds of an Integer parameter (the choice parameters: their codes).
+    pub min: Option<&'static str>,
+    pub max: Option<&'static str>,
     pub description: &'static str,
     pub declared_type: Option<&'static str>,
     /// What its first component addresses (derived by build.rs).

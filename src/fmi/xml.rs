@@ -71,7 +71,10 @@ pub fn model_description(guid: &str, description: &str, stations: usize, station
         let attrs: String = exps.iter().map(|(b, e)| format!(r#" {b}="{e}""#)).collect();
         let _ = writeln!(x, r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#, esc(name));
     }
-    x.push_str("  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    x.push_str("  </UnitDefinitions>\n");
+    if !ENUMERATIONS.is_empty() {
+        x.push_str("  <TypeDefinitions>\n");
+    }
     for (name, items) in ENUMERATIONS {
         let _ = writeln!(x, r#"    <SimpleType name="{name}">"#);
         x.push_str("      <Enumeration>\n");
@@ -80,7 +83,10 @@ pub fn model_description(guid: &str, description: &str, stations: usize, station
         }
         x.push_str("      </Enumeration>\n    </SimpleType>\n");
     }
-    x.push_str("  </TypeDefinitions>\n  <LogCategories>\n");
+    if !ENUMERATIONS.is_empty() {
+        x.push_str("  </TypeDefinitions>\n");
+    }
+    x.push_str("  <LogCategories>\n");
     for (n, d) in LOG_CATEGORIES {
         let _ = writeln!(x, r#"    <Category name="{n}" description="{}"/>"#, esc(d));
     }
@@ -111,6 +117,11 @@ pub fn model_description(guid: &str, description: &str, stations: usize, station
         }
         if let Some(u) = d.unit {
             let _ = write!(attrs, r#" unit="{}""#, esc(u));
+        }
+        for (k, b) in [("min", d.min), ("max", d.max)] {
+            if let Some(b) = b {
+                let _ = write!(attrs, r#" {k}="{b}""#);
+            }
         }
         if let Some(st) = d.start {
             let v = match d.ty.access() {
