@@ -3,6 +3,6 @@
 # (nominal speed, 1 - cos gust) through fmpy: out/fmu_default.csv and out/fmu_default.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash packaging/venv.sh
+bash packaging/venv.sh main
 bash packaging/build-fmu.sh
 .venv/bin/python packaging/run_default.py

@@ -1,8 +1,21 @@
 #!/usr/bin/env bash
-# Every test: the Rust suite, then the packaged FMU driven through fmpy.
+# Every test: the Rust suite, then the packaged FMU (host build, and the portable release
+# build of packaging/release.sh) driven through fmpy, libcosim, ecos, fmutool and a C host.
+# Tests that need a system package this machine lacks are skipped, and listed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash packaging/venv.sh
+bash packaging/venv.sh test release
 cargo test --release --locked
 bash packaging/build-fmu.sh
-FFR_BLADE_ROOT="$PWD" .venv/bin/python -m pytest -q tests/python
+bash packaging/release.sh
+log="$(mktemp)"
+status=0
+FFR_BLADE_ROOT="$PWD" .venv/bin/python -m pytest -q -rs tests/python 2>&1 | tee "$log" || status=$?
+if grep -q "^SKIPPED" "$log"; then
+  echo
+  echo "!! Some tests were SKIPPED (above: the reason, usually a missing system package:"
+  echo "!! valgrind, a C compiler (gcc), binutils, Debian's libtbb12 for ecos). Install them"
+  echo "!! (.ci/run shows how) and run this again for the full suite."
+fi
+rm -f "$log"
+exit "$status"

@@ -9,9 +9,8 @@ CLI = os.path.join(ROOT, "target", "release", "ffr-blade")
 
 
 def shipped_binary():
-    """The binary packaging/build-fmu.sh ships: the glibc-2.17 build when it exists."""
-    z = os.path.join(ROOT, "target", "x86_64-unknown-linux-gnu", "release", "libffr_blade.so")
-    return z if os.path.exists(z) else os.path.join(ROOT, "target", "release", "libffr_blade.so")
+    """The binary packaging/build-fmu.sh packages: the host build."""
+    return os.path.join(ROOT, "target", "release", "libffr_blade.so")
 
 
 def package(tmp_path, blade=None, stations=None, name="blade.fmu"):
@@ -29,6 +28,15 @@ def package(tmp_path, blade=None, stations=None, name="blade.fmu"):
 def default_fmu():
     path = os.path.join(ROOT, "target", "fmu", "ffr_blade.fmu")
     assert os.path.exists(path), "build it first: bash packaging/build-fmu.sh"
+    return path
+
+
+@pytest.fixture(scope="session")
+def release_fmu():
+    """The portable FMU of packaging/release.sh (glibc 2.17); packaging/test.sh builds it."""
+    path = os.path.join(ROOT, "target", "fmu", "release", "ffr_blade.fmu")
+    if not os.path.exists(path):
+        pytest.skip("no release FMU: run bash packaging/release.sh (packaging/test.sh does)")
     return path
 
 
