@@ -141,3 +141,80 @@ fn modes_and_campbell_warn_where_the_linearisation_does_not_hold() {
     let out = bin().arg("modes").output().unwrap();
     assert!(out.status.success() && !String::from_utf8_lossy(&out.stderr).contains("warning"), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// Runs the binary; (exit code, stdout, stderr).
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn edge_cases_of_the_command_line_give_their_message_and_exit_code() {
+    // (arguments, exit code, a fragment of stderr)
+    let cases: &[(&[&str], i32, &str)] = &[
+        // negative numbers reach our own checks instead of clap's "unexpected argument"
+        (&["campbell", "--rpm", "-10:100:3"], 1, "START -10 rpm is negative"),
+        (&["modes", "--rpm", "-5"], 1, "--rpm -5: must be a non-negative number"),
+        (&["simulate", "--duration", "-1"], 1, "--duration -1: must be a positive number of seconds"),
+        (&["simulate", "--dt", "0"], 1, "--dt 0: must be a positive number of seconds"),
+        (&["simulate", "--rho-inf", "2"], 1, "--rho-inf 2: must be in [0, 1]"),
+        // one speed cannot span a range
+        (&["campbell", "--rpm", "0:100:1"], 1, "one speed (N = 1) cannot span START to STOP; give 0:0:1"),
+        (&["campbell", "--rpm", "100:0:3"], 1, "STOP must be above START"),
+        (&["campbell", "--rpm", "0:100:0"], 1, "N = 0 speeds"),
+        (&["campbell", "--rpm", "0:100"], 1, "expected START:STOP:N"),
+        // the values of a choice are listed
+        (&["modes", "--inertial-loads", "sideways"], 2, "[possible values: complemented, translational]"),
+        (&["modes", "--geometric-stiffness", "some"], 2, "[possible values: full, axial]"),
+        (&["simulate", "--scenario", "hover"], 2, "[possible values: spin-up, steady, gust]"),
+        // the kink rule overrides a requested element count: said on stderr, the run goes on
+        (&["modes", "--elements", "1", "--modes", "2"], 0, "--elements 1: the blade axis has kinks, and every straight run between them needs at least one element: using 5 elements"),
+        (&["package", "--stations", "0"], 1, "--stations must be between 1 and"),
+    ];
+    for (args, code, fragment) in cases {
+        let (c, _, err) = run(args);
+        assert_eq!(c, *code, "{args:?}: exit code {c}, stderr: {err}");
+        assert!(err.contains(fragment), "{args:?}: stderr should contain `{fragment}`:\n{err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // one speed given as START:START:1 works
+    let (c, out, err) = run(&["campbell", "--rpm", "300:300:1", "--modes", "2"]);
+    assert_eq!(c, 0, "{err}");
+    assert!(out.lines().nth(1).is_some_and(|l| l.starts_with("300.000000,")), "{out}");
+    // a negative lift is a load, not an option
+    let (c, _, err) = run(&["simulate", "--lift", "-100", "--duration", "0.005", "--csv", tmp("neg.csv").to_str().unwrap()]);
+    assert_eq!(c, 0, "{err}");
+}
+
+#[test]
+fn check_prints_a_tidy_summary() {
+    let (c, out, err) = run(&["check"]);
+    assert_eq!(c, 0, "{err}");
+    // embedded blade (src/io/default_blade.toml): 9 stations, one point mass, 10 aero stations
+    assert!(out.contains("9 stations, 1 point mass, 10 aero stations"), "{out}");
+    assert!(out.contains("root cantilevered"), "{out}");
+    assert!(out.contains("hub radius 0.4000 m, precone 2.500°, pitch 6.000°, nominal speed 44.4000 rad/s (423.99 rpm)"), "{out}");
+    // no number printed with more digits than it was given
+    assert!(!out.split(|ch: char| !(ch.is_ascii_digit() || ch == '.')).any(|w| w.len() > 12), "{out}");
+}
+
+#[test]
+fn every_option_of_every_command_has_help_text() {
+    for cmd in ["campbell", "modes", "simulate", "package", "check"] {
+        let (c, out, _) = run(&[cmd, "--help"]);
+        assert_eq!(c, 0);
+        let lines: Vec<&str> = out.lines().collect();
+        for (i, l) in lines.iter().enumerate() {
+            let t = l.trim_start();
+            if t.starts_with("--") || (t.starts_with('-') && t.chars().nth(1).is_some_and(|c| c.is_ascii_alphabetic())) {
+                // clap puts the description on the same line after the option (two spaces or
+                // more) or, when it is long, on the next, more indented line
+                let same_line = t.split_once("  ").is_some_and(|(_, rest)| !rest.trim().is_empty());
+                let next = lines.get(i + 1).map(|n| n.trim_start()).unwrap_or("");
+                let below = lines.get(i + 1).is_some_and(|n| n.len() - n.trim_start().len() > l.len() - t.len()) && !next.is_empty();
+                let described = same_line || below;
+                assert!(described, "`{cmd} --help`: option `{t}` has no help text");
+            }
+        }
+    }
+}

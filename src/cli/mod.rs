@@ -24,23 +24,27 @@ struct Cli {
 struct ModelArgs {
     /// Blade file: TOML (docs/blade-format.md) or a BModes `.bmi` deck. Default: the embedded blade.
     blade: Option<PathBuf>,
-    /// Projection of the inertial loads onto the flexible DOFs.
-    #[arg(long, default_value = "complemented", value_parser = parse_projection)]
+    /// Projection of the inertial, gravitational and aero loads onto the flexible DOFs:
+    /// complemented S = S_tra − ũ_A S_rot (the propeller moment), or translational S_tra
+    /// alone (for comparison).
+    #[arg(long, default_value = "complemented", value_parser = projection_parser())]
     inertial_loads: Projection,
-    /// Override the blade file's element count (uniform elements).
-    #[arg(long)]
+    /// Override the blade file's discretisation: N elements of nearly equal length. Every
+    /// straight run of the axis between kinks gets at least one (a warning says when that
+    /// changes N).
+    #[arg(long, value_name = "N")]
     elements: Option<usize>,
-    /// Number of modes.
-    #[arg(long, default_value_t = 10)]
+    /// Number of modes to compute and show.
+    #[arg(long, default_value_t = 10, value_name = "N")]
     modes: usize,
-    /// Steady stress resultants in the geometric stiffness: full (N, shear forces, bending
-    /// moments and torque) or axial (the axial force only, for comparison).
-    #[arg(long, default_value = "full")]
+    /// Steady stress resultants in the geometric stiffness: full (axial force, shear forces,
+    /// bending moments and torque) or axial (the axial force only, for comparison).
+    #[arg(long, default_value = "full", value_parser = geometric_parser())]
     geometric_stiffness: GeometricStiffness,
     /// Steady aero loads to linearise about at every speed: a TOML file with one
     /// `[[station]]` per aero station of the blade, `force = [fx, fy, fz]` (N/m) and
     /// `moment = [mx, my, mz]` (N·m/m), root frame (docs/blade-format.md).
-    #[arg(long)]
+    #[arg(long, value_name = "FILE")]
     aero_load: Option<PathBuf>,
 }
 
@@ -82,14 +86,16 @@ enum Command {
     Campbell {
         #[command(flatten)]
         model: ModelArgs,
-        /// Rotor speeds START:STOP:N in rpm (default 0 to 120 % of nominal, 13 speeds).
-        #[arg(long)]
+        /// Rotor speeds START:STOP:N in rpm, N ≥ 2 evenly spaced from START to STOP, or
+        /// START:START:1 for one speed (default 0 to 120 % of nominal, 13 speeds).
+        #[arg(long, value_name = "START:STOP:N", allow_hyphen_values = true)]
         rpm: Option<String>,
-        /// Write the table as CSV.
-        #[arg(long)]
+        /// Write the table (one row per speed and mode line) as CSV; without --csv and
+        /// --plot the table goes to standard output.
+        #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
         /// Write the diagram as SVG.
-        #[arg(long)]
+        #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
         /// Overlay both projections (complemented and translational) in CSV and plot.
         #[arg(long)]
@@ -100,55 +106,68 @@ enum Command {
         #[command(flatten)]
         model: ModelArgs,
         /// Rotor speed in rpm (default: the blade's nominal speed).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         rpm: Option<f64>,
     },
     /// Time-domain scenario under prescribed hub motion and aero loads.
     Simulate {
         /// Blade file (TOML or .bmi). Default: the embedded blade.
         blade: Option<PathBuf>,
+        /// What happens: spin-up (from rest to nominal speed over 60 % of the duration, no aero
+        /// load), steady (nominal speed, a lift growing as r² from the steady deflection) or
+        /// gust (steady plus a 1 − cos gust of +50 % lift over 0.1 s at t = 0.2 s).
         #[arg(long, value_enum, default_value = "gust")]
         scenario: simulate::Scenario,
         /// Simulated time (s).
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_name = "SECONDS")]
         duration: f64,
         /// Output (communication) step (s).
-        #[arg(long, default_value_t = 1e-3)]
+        #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true, value_name = "SECONDS")]
         dt: f64,
-        /// Largest internal step (s).
-        #[arg(long, default_value_t = 1e-3)]
+        /// Largest internal step of the generalised-α integrator (s).
+        #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true, value_name = "SECONDS")]
         h_max: f64,
-        /// Generalised-α spectral radius at infinite frequency.
-        #[arg(long, default_value_t = 0.8)]
+        /// Generalised-α spectral radius at infinite frequency, in [0, 1] (1: no numerical
+        /// damping).
+        #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
         rho_inf: f64,
-        /// Modal form with this many modes (default: nodal).
-        #[arg(long)]
+        /// Modal form with this many modes of the nominal speed (default: the nodal equations).
+        #[arg(long, value_name = "N")]
         modes: Option<usize>,
-        #[arg(long, default_value = "complemented", value_parser = parse_projection)]
+        /// Projection of the inertial, gravitational and aero loads: complemented or
+        /// translational (for comparison).
+        #[arg(long, default_value = "complemented", value_parser = projection_parser())]
         inertial_loads: Projection,
-        /// Steady stress resultants in the geometric stiffness: full or axial.
-        #[arg(long, default_value = "full")]
+        /// Steady stress resultants in the geometric stiffness: full (all six) or axial (the
+        /// axial force only, for comparison).
+        #[arg(long, default_value = "full", value_parser = geometric_parser())]
         geometric_stiffness: GeometricStiffness,
-        /// Lift per length at the tip for the steady and gust scenarios (N/m).
-        #[arg(long, default_value_t = 2500.0)]
+        /// Lift per length at the tip for the steady and gust scenarios (N/m); negative pushes
+        /// the blade down.
+        #[arg(long, default_value_t = 2500.0, allow_negative_numbers = true, value_name = "N_PER_M")]
         lift: f64,
-        #[arg(long)]
+        /// Write the time histories (root loads, tip motion) as CSV; without --csv and --plot
+        /// they go to standard output.
+        #[arg(long, value_name = "FILE")]
         csv: Option<PathBuf>,
-        #[arg(long)]
+        /// Write the time histories as SVG.
+        #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
     },
     /// Build an FMI 2.0 co-simulation FMU for a blade.
     Package {
         /// Blade file (TOML or .bmi). Default: the embedded blade.
         blade: Option<PathBuf>,
-        /// Number of aero stations (centres of equal strips); default: the blade file's layout.
-        #[arg(long)]
+        /// Number of aero stations (centres of equal strips, the first station's offset);
+        /// default: the blade file's [aero] layout.
+        #[arg(long, value_name = "N")]
         stations: Option<usize>,
-        /// Output file.
-        #[arg(long, default_value = "target/fmu/ffr_blade.fmu")]
+        /// The .fmu file to write.
+        #[arg(long, default_value = "target/fmu/ffr_blade.fmu", value_name = "FILE")]
         out: PathBuf,
-        /// The FMU binary (default: libffr_blade.so next to this executable).
-        #[arg(long)]
+        /// The FMU binary (default: libffr_blade.so next to this executable; packaging/release.sh
+        /// passes the portable glibc-2.17 build).
+        #[arg(long, value_name = "FILE")]
         binary: Option<PathBuf>,
     },
     /// Check a blade file and print a summary.
@@ -158,8 +177,16 @@ enum Command {
     },
 }
 
-fn parse_projection(s: &str) -> Result<Projection, String> {
-    s.parse()
+/// The values of --inertial-loads, listed in --help.
+fn projection_parser() -> impl clap::builder::TypedValueParser<Value = Projection> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(["complemented", "translational"]).map(|s| s.parse().unwrap_or(Projection::Complemented))
+}
+
+/// The values of --geometric-stiffness, listed in --help.
+fn geometric_parser() -> impl clap::builder::TypedValueParser<Value = GeometricStiffness> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(["full", "axial"]).map(|s| s.parse().unwrap_or(GeometricStiffness::Full))
 }
 
 fn rad_per_s(rpm: f64) -> f64 {
@@ -175,8 +202,20 @@ pub fn parse_rpm_range(s: &str) -> Result<Vec<f64>, String> {
     let a: f64 = parts[0].trim().parse().map_err(|_| format!("--rpm: START `{}` is not a number", parts[0]))?;
     let b: f64 = parts[1].trim().parse().map_err(|_| format!("--rpm: STOP `{}` is not a number", parts[1]))?;
     let n: usize = parts[2].trim().parse().map_err(|_| format!("--rpm: N `{}` is not a positive integer", parts[2]))?;
-    if !(a.is_finite() && b.is_finite()) || a < 0.0 || b < a || n == 0 || n > 10_000 || (n > 1 && b == a) {
-        return Err(format!("--rpm `{s}`: need 0 ≤ START < STOP and 1 ≤ N ≤ 10000"));
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(format!("--rpm `{s}`: START and STOP must be finite"));
+    }
+    if a < 0.0 {
+        return Err(format!("--rpm `{s}`: START {a} rpm is negative (rotor speeds are 0 or more; the sense of rotation is the blade file's)"));
+    }
+    if b < a || (n > 1 && b == a) {
+        return Err(format!("--rpm `{s}`: STOP must be above START"));
+    }
+    if n == 0 || n > 10_000 {
+        return Err(format!("--rpm `{s}`: N = {n} speeds, need 1 to 10000"));
+    }
+    if n == 1 && b != a {
+        return Err(format!("--rpm `{s}`: one speed (N = 1) cannot span START to STOP; give {}:{}:1 for one speed, or N ≥ 2", parts[0].trim(), parts[0].trim()));
     }
     Ok((0..n).map(|i| rad_per_s(if n == 1 { a } else { a + (b - a) * i as f64 / (n - 1) as f64 })).collect())
 }
@@ -208,6 +247,12 @@ fn load(args: &ModelArgs) -> Result<Blade, String> {
 /// The model, with the steady aero loads of `--aero-load` set, and their generalised load.
 fn model(blade: &Blade, projection: Projection, m: &ModelArgs) -> Result<(FfrModel, Option<Vec<f64>>), String> {
     let mut fm = FfrModel::new(blade, ModelOptions { projection, geometric_stiffness: m.geometric_stiffness });
+    if let Some(n) = m.elements {
+        let used = fm.mesh.elements.len();
+        if used != n && projection == m.inertial_loads {
+            eprintln!("warning: --elements {n}: the blade axis has kinks, and every straight run between them needs at least one element: using {used} elements");
+        }
+    }
     let mut external = None;
     if let Some(path) = &m.aero_load {
         let loads = read_aero_load(path, blade.aero.stations.len())?;
@@ -365,11 +410,29 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
 fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
     let blade = read_blade(path.map(|p| p.as_path()))?;
     let fm = FfrModel::new(&blade, ModelOptions::default());
+    let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let root = match blade.root {
+        crate::model::RootCondition::Cantilevered => "cantilevered",
+        crate::model::RootCondition::Hinged => "hinged",
+    };
     println!("{}: valid", blade.name);
-    println!("  length {:.4} m along the axis, {} stations, {} point masses", fm.mesh.length, blade.stations.len(), blade.point_masses.len());
+    println!(
+        "  length {:.4} m along the axis, {}, {}, {}",
+        fm.mesh.length,
+        plural(blade.stations.len(), "station", "stations"),
+        plural(blade.point_masses.len(), "point mass", "point masses"),
+        plural(blade.aero.stations.len(), "aero station", "aero stations")
+    );
     println!("  mass {:.4} kg, first moment about the root {:.4} kg·m", fm.total_mass, fm.first_moment.x);
-    println!("  {} elements, {} free DOFs, root {:?}", fm.mesh.elements.len(), fm.n, blade.root);
-    println!("  hub radius {} m, nominal speed {} rad/s ({:.2} rpm)", blade.rotor.hub_radius, blade.rotor.nominal_speed, blade.rotor.nominal_speed * 30.0 / std::f64::consts::PI);
+    println!("  {}, {} free DOFs, root {root}", plural(fm.mesh.elements.len(), "element", "elements"), fm.n);
+    println!(
+        "  hub radius {:.4} m, precone {:.3}°, pitch {:.3}°, nominal speed {:.4} rad/s ({:.2} rpm)",
+        blade.rotor.hub_radius,
+        blade.rotor.precone.to_degrees(),
+        blade.rotor.pitch.to_degrees(),
+        blade.rotor.nominal_speed,
+        blade.rotor.nominal_speed * 30.0 / std::f64::consts::PI
+    );
     Ok(())
 }
 

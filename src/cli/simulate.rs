@@ -57,8 +57,16 @@ fn spin_up_motion(blade: &Blade, t: f64, ts: f64) -> HubMotion {
 
 /// Runs a scenario; `progress(fraction)` is called now and then.
 pub fn run(blade: &Blade, s: &Settings, mut progress: impl FnMut(f64)) -> Result<Vec<Row>, String> {
-    if !(s.duration > 0.0 && s.duration.is_finite() && s.dt > 0.0 && s.dt.is_finite()) {
-        return Err("--duration and --dt must be positive".into());
+    for (name, x) in [("--duration", s.duration), ("--dt", s.dt), ("--h-max", s.h_max)] {
+        if !(x > 0.0 && x.is_finite()) {
+            return Err(format!("{name} {x}: must be a positive number of seconds"));
+        }
+    }
+    if s.dt > s.duration {
+        return Err(format!("--dt {} is longer than --duration {}", s.dt, s.duration));
+    }
+    if !(0.0..=1.0).contains(&s.rho_inf) {
+        return Err(format!("--rho-inf {}: must be in [0, 1]", s.rho_inf));
     }
     let nominal = blade.rotor.nominal_speed;
     let form = match s.modes {
