@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: the Rust suite, then the packaged FMU (host build, and the portable release
-# build of packaging/release.sh) driven through fmpy, libcosim, ecos, fmutool and a C host.
+# build of packaging/release.sh) driven through fmpy, libcosim, ecos, fmutool and a C host,
+# and the Python package (packaging/wheel.sh) against the command line and the FMU.
 # Tests that need a system package this machine lacks are skipped, and listed at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,6 +9,8 @@ bash packaging/venv.sh test release
 cargo test --release --locked
 bash packaging/build-fmu.sh
 bash packaging/release.sh
+bash packaging/wheel.sh
+.venv/bin/pip install --disable-pip-version-check --force-reinstall --no-deps target/wheels/ffr_blade-*.whl
 log="$(mktemp)"
 status=0
 FFR_BLADE_ROOT="$PWD" .venv/bin/python -m pytest -q -rs tests/python 2>&1 | tee "$log" || status=$?

@@ -290,7 +290,7 @@ pub fn campbell_csv(sets: &[(Projection, &Campbell)]) -> String {
                     let per_rev = if *w > 0.0 { p.frequency_hz * 2.0 * std::f64::consts::PI / w } else { f64::NAN };
                     let _ = writeln!(
                         out,
-                        "{:.6},{:.6},{},{:.8},{},{:.6e},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
+                        "{:.6},{:.6},{},{},{},{:e},{},{},{:.4},{:.4},{:.4},{:.4},{:.4},{}",
                         w * 30.0 / std::f64::consts::PI,
                         w,
                         li + 1,
@@ -467,7 +467,13 @@ fn run_simulate(path: Option<&PathBuf>, s: &simulate::Settings, csv: Option<&Pat
 
 /// Entry point of the binary.
 pub fn run() -> ExitCode {
-    let cli = Cli::parse();
+    ExitCode::from(run_with(std::env::args_os()))
+}
+
+/// The command line with these arguments (the first is the program name); the exit code.
+/// Bad arguments and --help end the process the way clap does.
+pub fn run_with<I: IntoIterator<Item = T>, T: Into<std::ffi::OsString> + Clone>(args: I) -> u8 {
+    let cli = Cli::parse_from(args);
     let r = match &cli.command {
         Command::Campbell { model, rpm, csv, plot, compare } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare),
         Command::Modes { model, rpm } => run_modes(model, *rpm),
@@ -477,12 +483,12 @@ pub fn run() -> ExitCode {
                 Some(b) => b,
                 None => {
                     eprintln!("error: cannot find libffr_blade.so next to this executable: build it with `cargo build --release` or pass --binary");
-                    return ExitCode::FAILURE;
+                    return 1;
                 }
             };
             if stations.is_some_and(|n| n == 0 || n > crate::model::blade::MAX_AERO_STATIONS) {
                 eprintln!("error: --stations must be between 1 and {}", crate::model::blade::MAX_AERO_STATIONS);
-                return ExitCode::FAILURE;
+                return 1;
             }
             crate::fmi::package::package(&crate::fmi::package::PackageSpec { blade: blade.as_deref(), stations: *stations, binary: &bin, out }).map(|(guid, warnings)| {
                 for w in warnings {
@@ -497,10 +503,10 @@ pub fn run() -> ExitCode {
         }
     };
     match r {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => 0,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::FAILURE
+            1
         }
     }
 }

@@ -67,6 +67,12 @@ impl Instance {
                 fmu.guid
             )));
         }
+        Ok(Self::with_blade(name, fmu, log, logging_on))
+    }
+
+    /// An instance of a blade already in memory (the Python API's in-process time
+    /// integration: the FMU's own state machine without a shared library or resources).
+    pub fn with_blade(name: &str, fmu: FmuBlade, log: LogFn, logging_on: bool) -> Instance {
         let ns = fmu.blade.aero.stations.len();
         let inputs = Inputs::new(ns, Default::default());
         let packed = inputs.len();
@@ -96,7 +102,7 @@ impl Instance {
         for w in &inst.fmu.warnings {
             inst.log(Status::Warning, &format!("fmi2Instantiate: {w}"));
         }
-        Ok(inst)
+        inst
     }
 
     pub fn stations(&self) -> usize {

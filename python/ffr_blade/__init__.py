@@ -1,0 +1,138 @@
+"""ffr-blade for Python: helicopter rotor blades as floating-frame FE beams.
+
+    import ffr_blade, numpy as np
+    blade = ffr_blade.Blade.load("blade.toml")        # TOML or a BModes .bmi deck
+    m = blade.modes(rpm=424, n=8)                        # frequencies, damping, labels, shapes
+    c = ffr_blade.campbell(blade, rpm=np.linspace(0, 500, 11))
+    r = ffr_blade.simulate(blade, time=np.arange(0, 1, 1e-3), inputs={"rotor.speed": 44.4},
+                           parameters={"hub.frame": 2})
+
+Units are SI (m, kg, s, N, rad, rad/s) except the `rpm` arguments. The computations are
+the library's own (the same code as the `ffr-blade` command line and the FMU), run with the
+GIL released.
+"""
+from __future__ import annotations
+
+import os
+from typing import Iterable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _ffr_blade
+from ._ffr_blade import BladeError, SimulationError
+
+__all__ = ["Blade", "BladeError", "SimulationError", "campbell", "simulate"]
+
+def _rad_per_s(rpm):
+    # rpm · π / 30 in this order, as the command line computes it (bit for bit)
+    return rpm * np.pi / 30.0
+
+
+def _speed(blade: "Blade", rpm: Optional[float]) -> float:
+    return blade.nominal_speed if rpm is None else _rad_per_s(float(rpm))
+
+
+class Blade:
+    """A blade: its data and the file it came from.
+
+    `Blade.load(path)` reads a TOML blade file (docs/blade-format.md) or a BModes `.bmi` deck;
+    a file that is not a valid blade raises `BladeError` with `.file`, `.line`, `.field` of
+    the first problem and `.problems` (every problem as (file, line, message)).
+    `Blade.default()` is the embedded default blade.
+    """
+
+    def __init__(self, inner: _ffr_blade.Blade):
+        self._b = inner
+
+    @staticmethod
+    def load(path: Union[str, os.PathLike]) -> "Blade":
+        return Blade(_ffr_blade.Blade.load(os.fspath(path)))
+
+    @staticmethod
+    def default() -> "Blade":
+        return Blade(_ffr_blade.Blade.default())
+
+    name = property(lambda self: self._b.name, doc="the blade file's name")
+    path = property(lambda self: self._b.path, doc="the file it was read from (None: embedded)")
+    warnings = property(lambda self: self._b.warnings, doc="what the file accepts but a user should be told")
+    nominal_speed = property(lambda self: self._b.nominal_speed, doc="nominal rotor speed (rad/s)")
+    hub_radius = property(lambda self: self._b.hub_radius, doc="root distance from the rotor axis (m)")
+    precone = property(lambda self: self._b.precone, doc="precone (rad)")
+    pitch = property(lambda self: self._b.pitch, doc="pitch built into the geometry (rad)")
+    aero_stations = property(lambda self: self._b.aero_stations, doc="number of aero stations")
+
+    def __repr__(self) -> str:
+        return repr(self._b)
+
+    def modes(self, rpm: Optional[float] = None, n: int = 10, inertial_loads: str = "complemented",
+              geometric_stiffness: str = "full", elements: Optional[int] = None) -> dict:
+        """The first `n` modes at rotor speed `rpm` (default: the blade's nominal speed),
+        linearised about the steady deflection.
+
+        Returns a dict of numpy arrays: `frequency_hz` (damped, Hz), `natural_hz`,
+        `damping_ratio`, `labels` (list of "flap 1", "torsion 1", ...), `fractions` (n x 4:
+        flap, lag, torsion, axial kinetic-energy shares), `shapes` (n x nodes x 6, complex:
+        ux, uy, uz, θx, θy, θz at each node, root frame, largest entry 1), `node_position`
+        (nodes x 3, m) and `speed` (rad/s). `inertial_loads`: "complemented" or
+        "translational"; `geometric_stiffness`: "full" or "axial"; `elements`: override the
+        blade file's element count.
+        """
+        return self._b._modes(_speed(self, rpm), int(n), inertial_loads, geometric_stiffness, elements)
+
+    def package_fmu(self, path: Union[str, os.PathLike], stations: Optional[int] = None,
+                    binary: Optional[Union[str, os.PathLike]] = None) -> str:
+        """Writes the FMI 2.0 co-simulation FMU of this blade (`stations` aero stations at the
+        centres of equal strips; default: the file's layout) and returns its GUID. `binary`:
+        the FMU's shared library (default: the one shipped in this package, or
+        target/release/libffr_blade.so of the source tree)."""
+        return self._b._package_fmu(os.fspath(path), stations, os.fspath(binary or _fmu_binary()))
+
+
+def _fmu_binary() -> str:
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidates = [os.path.join(here, "libffr_blade.so"),
+                  os.path.join(here, "..", "..", "target", "release", "libffr_blade.so")]
+    for c in candidates:
+        if os.path.exists(c):
+            return c
+    raise FileNotFoundError("no FMU binary in this installation (the wheel of packaging/wheel.sh ships one): "
+                            "pass binary= the libffr_blade.so of `cargo build --release`")
+
+
+def campbell(blade: Blade, rpm: Union[Sequence[float], np.ndarray], modes: int = 10,
+             inertial_loads: str = "complemented", geometric_stiffness: str = "full",
+             elements: Optional[int] = None) -> dict:
+    """Campbell diagram: the first `modes` modes at each rotor speed of `rpm` (increasing),
+    followed across the speeds by their MAC.
+
+    Returns a dict: `rpm` and `speed` (rad/s) of the speeds, and per line (rows) and speed
+    (columns) `frequency_hz`, `damping_ratio`, `mac`, `fractions` (lines x speeds x 4), the
+    line names `lines` and the per-point `labels` (list of lists). The same numbers as
+    `ffr-blade campbell --csv`, bit for bit.
+    """
+    r = np.ascontiguousarray(rpm, dtype=float)
+    out = _ffr_blade._campbell(blade._b, _rad_per_s(r), int(modes), inertial_loads, geometric_stiffness, elements)
+    out["rpm"] = r
+    return out
+
+
+def simulate(blade: Blade, time: Union[Sequence[float], np.ndarray],
+             inputs: Optional[Mapping[str, Union[float, Sequence[float], np.ndarray]]] = None,
+             parameters: Optional[Mapping[str, Union[float, int, bool]]] = None,
+             outputs: Optional[Iterable[str]] = None, stations: Optional[int] = None) -> dict:
+    """Time integration in-process, through the FMU's own state machine (no shared library,
+    no zip): the same numbers as the packaged FMU driven the same way.
+
+    `time`: the communication points (s, increasing). `inputs`: FMU input names ("rotor.speed",
+    "aero[3].force[3]", "hub.omega[3]", ...) to a value or an array of one value per
+    communication point, set there and held over the step that starts there (as fmpy's
+    `simulate_fmu` does). `parameters`: FMU parameters ({"hub.frame": 2, "solver.h_max":
+    5e-4, ...}). `outputs`: names (default: every output). `stations`: aero stations at strip
+    centres (default: the blade file's layout). Returns a dict of arrays, `time` and one per
+    output, the outputs at each communication point (the first after initialisation).
+    Raises `SimulationError` when a step diverges or a value is refused.
+    """
+    t = np.ascontiguousarray(time, dtype=float)
+    series = [(k, np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), t.shape))) for k, v in (inputs or {}).items()]
+    params = list((parameters or {}).items())
+    return _ffr_blade._simulate(blade._b, stations, t, series, params, list(outputs) if outputs is not None else None)
