@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 check() {
   case "$1" in
     main) .venv/bin/python -c "import fmpy, numpy, matplotlib" ;;
-    test) .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, libcosimpy, ecospy, fmu_manipulation_toolbox" ;;
+    test) .venv/bin/python -c "import fmpy, numpy, matplotlib, pytest, libcosimpy, ecospy, fmu_manipulation_toolbox, dask, distributed, pandas, pyarrow" ;;
     release) [ -x .venv/bin/cargo-zigbuild ] && .venv/bin/python -c "import ziglang" ;;
     *) echo "venv.sh: unknown set '$1' (main, test, release)" >&2; exit 2 ;;
   esac

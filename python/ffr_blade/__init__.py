@@ -21,7 +21,7 @@ import numpy as np
 from . import _ffr_blade
 from ._ffr_blade import BladeError, SimulationError
 
-__all__ = ["Blade", "BladeError", "SimulationError", "campbell", "simulate"]
+__all__ = ["Blade", "BladeError", "SimulationError", "campbell", "simulate", "sweep"]
 
 def _rad_per_s(rpm):
     # rpm · π / 30 in this order, as the command line computes it (bit for bit)
@@ -136,3 +136,10 @@ def simulate(blade: Blade, time: Union[Sequence[float], np.ndarray],
     series = [(k, np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), t.shape))) for k, v in (inputs or {}).items()]
     params = list((parameters or {}).items())
     return _ffr_blade._simulate(blade._b, stations, t, series, params, list(outputs) if outputs is not None else None)
+
+
+def sweep(cases, client=None, timeseries=None, progress=True, n_workers=2):
+    """Load-case sweep on Dask: see ffr_blade.sweeps.sweep (needs the `sweep` extra: dask,
+    distributed, pandas, pyarrow)."""
+    from .sweeps import sweep as run
+    return run(cases, client=client, timeseries=timeseries, progress=progress, n_workers=n_workers)
