@@ -170,6 +170,8 @@ fn edge_cases_of_the_command_line_give_their_message_and_exit_code() {
         // the kink rule overrides a requested element count: said on stderr, the run goes on
         (&["modes", "--elements", "1", "--modes", "2"], 0, "--elements 1: the blade axis has kinks, and every straight run between them needs at least one element: using 5 elements"),
         (&["package", "--stations", "0"], 1, "--stations must be between 1 and"),
+        // the sweep is the Python package's: the binary says where it is
+        (&["sweep", "cases.csv", "--out", "r.parquet"], 1, "runs on Dask, in the Python package"),
     ];
     for (args, code, fragment) in cases {
         let (c, _, err) = run(args);
@@ -200,7 +202,7 @@ fn check_prints_a_tidy_summary() {
 
 #[test]
 fn every_option_of_every_command_has_help_text() {
-    for cmd in ["campbell", "modes", "simulate", "package", "check"] {
+    for cmd in ["campbell", "modes", "simulate", "package", "check", "sweep"] {
         let (c, out, _) = run(&[cmd, "--help"]);
         assert_eq!(c, 0);
         let lines: Vec<&str> = out.lines().collect();

@@ -170,6 +170,19 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         binary: Option<PathBuf>,
     },
+    /// Load-case sweep on Dask: one time run per row of CASES.csv. Runs in the Python
+    /// package's `ffr-blade` (pip install ".[sweep]"; README, section Python).
+    Sweep {
+        /// CSV of load cases (columns: blade, rpm, collective, lift, gust_amplitude,
+        /// gust_start, gust_length, duration, dt, h_max, modes).
+        cases: PathBuf,
+        /// Parquet file of the per-case statistics.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Dask scheduler address (default: a local cluster).
+        #[arg(long, value_name = "ADDRESS")]
+        scheduler: Option<String>,
+    },
     /// Check a blade file and print a summary.
     Check {
         /// Blade file (TOML or .bmi). Default: the embedded blade.
@@ -478,6 +491,7 @@ pub fn run_with<I: IntoIterator<Item = T>, T: Into<std::ffi::OsString> + Clone>(
         Command::Campbell { model, rpm, csv, plot, compare } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare),
         Command::Modes { model, rpm } => run_modes(model, *rpm),
         Command::Check { blade } => run_check(blade.as_ref()),
+        Command::Sweep { .. } => Err("`ffr-blade sweep` runs on Dask, in the Python package: `pip install \".[sweep]\"` from this repository (or the wheel of packaging/wheel.sh) and run the `ffr-blade` command it installs".into()),
         Command::Package { blade, stations, out, binary } => {
             let bin = match binary.clone().or_else(crate::fmi::package::default_binary) {
                 Some(b) => b,
