@@ -17,44 +17,48 @@ import fmpy
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 out_dir = os.path.join(root, "out")
-parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-parser.add_argument("--fmu", default=os.path.join(root, "target", "fmu", "ffr_blade.fmu"))
-parser.add_argument("--png", default=os.path.join(out_dir, "fmu_default.png"))
-args = parser.parse_args()
-fmu = args.fmu
-os.makedirs(out_dir, exist_ok=True)
 
 SPEED = 44.4  # rad/s, the default blade's nominal speed
 LIFT_TIP = 2500.0  # N/m at the tip, growing as r^2
 GUST = (0.2, 0.3)  # s: the 1 - cos gust window
 GUST_PEAK = 0.5  # lift factor 1 + 0.5 at the gust's peak
+OUTPUTS = ["root.force[1]", "root.force[2]", "root.force[3]", "root.moment[1]", "root.moment[2]", "root.moment[3]", "tip.disp[2]", "tip.disp[3]", "tip.rot[1]"]
 
-md = fmpy.read_model_description(fmu)
-n = sum(1 for v in md.modelVariables if v.name.startswith("aero[") and v.name.endswith("].force[3]"))
-# rotor mode (hub.frame = 2): the FMU derives the root motion from the shaft speed and the
-# blade file's hub radius, precone and pitch (src/model/kinematics.rs)
-t = np.linspace(0.0, 1.0, 1001)
-names = ["rotor.speed"]
-cols = [np.full_like(t, SPEED)]
-t0, t1 = GUST
-gust = np.where((t > t0) & (t < t1), 0.5 * GUST_PEAK * (1 - np.cos(2 * np.pi * (t - t0) / (t1 - t0))), 0.0)
-for i in range(1, n + 1):
-    r = (i - 0.5) / n  # strip centres
-    lift = LIFT_TIP * r * r * (1 + gust)
-    names += ["aero[%d].force[%d]" % (i, k) for k in (1, 2, 3)] + ["aero[%d].moment[%d]" % (i, k) for k in (1, 2, 3)]
-    cols += [0 * lift, -0.05 * lift, lift, 0 * lift, 0 * lift, 0 * lift]
-signals = np.array(list(zip(t, *cols)), dtype=[("time", np.double)] + [(nm, np.double) for nm in names])
-outputs = ["root.force[1]", "root.force[2]", "root.force[3]", "root.moment[1]", "root.moment[2]", "root.moment[3]", "tip.disp[2]", "tip.disp[3]", "tip.rot[1]"]
-# fmpy names every input the signals leave out (the root-mode hub.* and the other rotor.*
-# inputs, unused here): keep its other output, drop those lines
-captured = io.StringIO()
-with contextlib.redirect_stdout(captured):
-    res = fmpy.simulate_fmu(fmu, start_time=0.0, stop_time=1.0, output_interval=0.001, input=signals, output=outputs, start_values={"hub.frame": 2})
-for line in captured.getvalue().splitlines():
-    if not line.startswith("Warning: missing input for variable"):
-        print(line)
-csv = os.path.join(out_dir, "fmu_default.csv")
-fmpy.util.write_csv(csv, res)
+
+def gust(t):
+    """Lift factor minus one: 1 - cos over the gust window, GUST_PEAK at its middle."""
+    t0, t1 = GUST
+    return np.where((t > t0) & (t < t1), 0.5 * GUST_PEAK * (1 - np.cos(2 * np.pi * (t - t0) / (t1 - t0))), 0.0)
+
+
+def stations(fmu):
+    md = fmpy.read_model_description(fmu)
+    return sum(1 for v in md.modelVariables if v.name.startswith("aero[") and v.name.endswith("].force[3]"))
+
+
+def simulate(fmu):
+    """The default scenario through fmpy: the result array (time and OUTPUTS)."""
+    n = stations(fmu)
+    # rotor mode (hub.frame = 2): the FMU derives the root motion from the shaft speed and the
+    # blade file's hub radius, precone and pitch (src/model/kinematics.rs)
+    t = np.linspace(0.0, 1.0, 1001)
+    names = ["rotor.speed"]
+    cols = [np.full_like(t, SPEED)]
+    for i in range(1, n + 1):
+        r = (i - 0.5) / n  # strip centres
+        lift = LIFT_TIP * r * r * (1 + gust(t))
+        names += ["aero[%d].force[%d]" % (i, k) for k in (1, 2, 3)] + ["aero[%d].moment[%d]" % (i, k) for k in (1, 2, 3)]
+        cols += [0 * lift, -0.05 * lift, lift, 0 * lift, 0 * lift, 0 * lift]
+    signals = np.array(list(zip(t, *cols)), dtype=[("time", np.double)] + [(nm, np.double) for nm in names])
+    # fmpy names every input the signals leave out (the root-mode hub.* and the other rotor.*
+    # inputs, unused here): keep its other output, drop those lines
+    captured = io.StringIO()
+    with contextlib.redirect_stdout(captured):
+        res = fmpy.simulate_fmu(fmu, start_time=0.0, stop_time=1.0, output_interval=0.001, input=signals, output=OUTPUTS, start_values={"hub.frame": 2})
+    for line in captured.getvalue().splitlines():
+        if not line.startswith("Warning: missing input for variable"):
+            print(line)
+    return res
 
 
 def flap_mode():
@@ -71,20 +75,23 @@ def flap_mode():
     return None
 
 
-def plot(path):
+def figure(res, n, mode=None):
+    """The main job's figure: the lift input, then tip deflections and root loads, each
+    quantity on an axis of its own unit, legends above the axes, the gust window shaded."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     time = res["time"]
+    t0, t1 = GUST
     fig = plt.figure(figsize=(11, 9.6), layout="constrained")
     grid = fig.add_gridspec(4, 2, height_ratios=[0.55, 1, 1, 1])
     lift_ax = fig.add_subplot(grid[0, :])
     axes = [[fig.add_subplot(grid[r, c], sharex=lift_ax) for c in (0, 1)] for r in (1, 2, 3)]
     gust_style = dict(color="tab:orange", alpha=0.13, lw=0)
-    tip_lift = LIFT_TIP * ((n - 0.5) / n) ** 2 * (1 + gust)
-    lift_ax.plot(t, 1e-3 * tip_lift, color="black", lw=1.5)
+    tip_lift = LIFT_TIP * ((n - 0.5) / n) ** 2 * (1 + gust(time))
+    lift_ax.plot(time, 1e-3 * tip_lift, color="black", lw=1.5)
     lift_ax.set_ylabel("lift at the outer\nstation (kN/m)")
     lift_ax.set_title("input: lift per length growing as r², drag 5 %% of it; 1 − cos gust (shaded) raising the lift by %d %% over t = %g–%g s" % (round(100 * GUST_PEAK), t0, t1), fontsize=10, loc="left")
     panels = [
@@ -110,7 +117,6 @@ def plot(path):
     for ax in [lift_ax] + axes[0] + axes[1]:
         ax.tick_params(labelbottom=False)
     fig.suptitle("ffr_blade.fmu (default blade) under fmpy: rotor mode at nominal speed %.1f rad/s, 1 − cos gust" % SPEED, fontsize=13)
-    mode = flap_mode()
     damping = ("flap 1 at %.2f Hz, damping ratio %.5f from `ffr-blade modes`" % mode) if mode else "flap 1 damping ratio about 0.0002"
     fig.text(
         0.01,
@@ -122,14 +128,29 @@ def plot(path):
         va="bottom",
     )
     fig.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=110)
+    return fig
 
 
-try:
-    import matplotlib  # noqa: F401
-except ImportError:
-    print("matplotlib not installed: no plot", file=sys.stderr)
-else:
-    plot(args.png)
-print("wrote %s (%d rows); root force x at t = 1 s: %.1f N" % (csv, len(res), res["root.force[1]"][-1]))
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", default=os.path.join(root, "target", "fmu", "ffr_blade.fmu"))
+    parser.add_argument("--png", default=os.path.join(out_dir, "fmu_default.png"), help="where the figure goes (default out/fmu_default.png)")
+    args = parser.parse_args(argv)
+    os.makedirs(out_dir, exist_ok=True)
+    res = simulate(args.fmu)
+    csv = os.path.join(out_dir, "fmu_default.csv")
+    fmpy.util.write_csv(csv, res)
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        print("matplotlib not installed: no plot", file=sys.stderr)
+    else:
+        fig = figure(res, stations(args.fmu), flap_mode())
+        os.makedirs(os.path.dirname(os.path.abspath(args.png)), exist_ok=True)
+        fig.savefig(args.png, dpi=110)
+        print("wrote %s" % args.png)
+    print("wrote %s (%d rows); root force x at t = 1 s: %.1f N" % (csv, len(res), res["root.force[1]"][-1]))
+
+
+if __name__ == "__main__":
+    main()

@@ -100,6 +100,10 @@ enum Command {
         /// Overlay both projections (complemented and translational) in CSV and plot.
         #[arg(long)]
         compare: bool,
+        /// Plot the per-rev view (the seed paper's Figure 2): frequency / Ω_nominal against
+        /// Ω / Ω_nominal, where a mode's per-rev frequency at nominal speed is read at x = 1.
+        #[arg(long)]
+        per_rev: bool,
     },
     /// Mode table at one rotor speed.
     Modes {
@@ -350,7 +354,7 @@ fn emit_table(text: &str, path: Option<&PathBuf>, to_stdout: bool) -> Result<(),
     }
 }
 
-fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>, compare: bool) -> Result<(), String> {
+fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_path: Option<&PathBuf>, compare: bool, per_rev: bool) -> Result<(), String> {
     let blade = load(m)?;
     let nominal = blade.rotor.nominal_speed;
     let speeds = match rpm {
@@ -390,7 +394,7 @@ fn run_campbell(m: &ModelArgs, rpm: Option<&str>, csv: Option<&PathBuf>, plot_pa
         ensure_parent(path)?;
         let names: Vec<String> = results.iter().map(|(p, _)| p.to_string()).collect();
         let sets: Vec<plot::Curves> = results.iter().zip(&names).enumerate().map(|(i, ((_, c), n))| plot::Curves { campbell: c, name: n, dashed: i > 0 }).collect();
-        plot::campbell_svg(path, &format!("Campbell diagram: {}", blade.name), &sets, nominal)?;
+        plot::campbell_svg_with(path, &format!("Campbell diagram: {}", blade.name), &sets, nominal, plot::CampbellOptions { per_rev })?;
     }
     Ok(())
 }
@@ -473,7 +477,13 @@ fn run_simulate(path: Option<&PathBuf>, s: &simulate::Settings, csv: Option<&Pat
     emit_table(&simulate::csv(&rows), csv, plot_path.is_none())?;
     if let Some(p) = plot_path {
         ensure_parent(p)?;
-        plot::time_svg(p, &format!("{}: {} scenario", blade.name, s.scenario.name()), &rows)?;
+        let window = match s.scenario {
+            simulate::Scenario::Gust => Some((0.2, 0.3, "1 − cos gust: lift up to +50 % (t = 0.2–0.3 s)".to_string())),
+            simulate::Scenario::SpinUp => Some((0.0, 0.6 * s.duration, "spin-up from rest to nominal speed".to_string())),
+            simulate::Scenario::Steady => None,
+        };
+        let note = "Prescribed loads, no aerodynamics in the loop: the ringing is damped by the blade's structural damping only (ffr-blade modes lists it).\nThe closed aeroelastic loop, with aerodynamic damping, is examples/hover_trim.py (through the FMU).";
+        plot::time_svg_with(p, &format!("{}: {} scenario", blade.name, s.scenario.name()), &rows, &plot::TimeOptions { window, note: Some(note.to_string()) })?;
     }
     Ok(())
 }
@@ -488,7 +498,7 @@ pub fn run() -> ExitCode {
 pub fn run_with<I: IntoIterator<Item = T>, T: Into<std::ffi::OsString> + Clone>(args: I) -> u8 {
     let cli = Cli::parse_from(args);
     let r = match &cli.command {
-        Command::Campbell { model, rpm, csv, plot, compare } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare),
+        Command::Campbell { model, rpm, csv, plot, compare, per_rev } => run_campbell(model, rpm.as_deref(), csv.as_ref(), plot.as_ref(), *compare, *per_rev),
         Command::Modes { model, rpm } => run_modes(model, *rpm),
         Command::Check { blade } => run_check(blade.as_ref()),
         Command::Sweep { .. } => Err("`ffr-blade sweep` runs on Dask, in the Python package: `pip install \".[sweep]\"` from this repository (or the wheel of packaging/wheel.sh) and run the `ffr-blade` command it installs".into()),
