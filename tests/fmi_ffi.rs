@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use std::ffi::{c_char, CStr, CString};
 
 mod common;
-use common::fmu::{callbacks, logged, since, unique, Fmu};
+use common::fmu::{blade_resources, callbacks, logged, since, unique, Fmu};
 
 fn guid() -> CString {
     common::fmu::guid().to_owned()
@@ -777,17 +777,6 @@ fn a_closed_aeroelastic_loop_diverges_in_torsion_where_the_closed_form_says() {
     let q_d_model = ratio * q_d / r;
     println!("divergence: e Q_D = {:.3} N·m/m from the loop's contraction, closed form {:.3}", e * q_d_model, e * q_d);
     assert!((q_d_model - q_d).abs() < 5e-3 * q_d, "Q_D = {q_d_model}, closed form {q_d}");
-}
-
-/// Resources of an FMU of the blade `toml` (written as `blade.toml`) with `stations` aero
-/// stations, and its GUID.
-fn blade_resources(tag: &str, toml: &str, stations: usize) -> (std::path::PathBuf, CString) {
-    let dir = std::env::temp_dir().join(format!("ffr-blade-{tag}-{}", std::process::id())).join("resources");
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("blade.toml"), toml).unwrap();
-    std::fs::write(dir.join(config::CONFIG_FILE), config::config_text(Some("blade.toml"), None, Some(stations))).unwrap();
-    let guid = CString::new(config::load(Some(&dir)).unwrap().guid).unwrap();
-    (dir, guid)
 }
 
 /// tests/fixtures/fmu_uniform.toml with hub radius 0.5 m, precone 3°, pitch 4°, a built-in

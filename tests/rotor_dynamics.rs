@@ -11,15 +11,14 @@
 //! with the changes each test states), never from model output.
 #![cfg(target_arch = "x86_64")]
 
-use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
 use nalgebra::{Complex, Matrix3, Vector3};
 use std::f64::consts::PI;
-use std::ffi::{CStr, CString};
+use std::ffi::CStr;
 
 mod common;
-use common::fmu::{callbacks, since, unique, Fmu};
+use common::fmu::{blade_resources, callbacks, since, unique, Fmu};
 
 // ------------------------------------------------------------------------------------------
 // Helpers (copied from tests/fmi_ffi.rs: every tests/*.rs file is its own crate)
@@ -39,17 +38,6 @@ fn set_integer(f: &Fmu, vr: u32, v: i32) -> fmi2Status {
 
 fn instantiate_at(guid: &CStr, uri: &str) -> Option<Fmu> {
     Fmu::instantiate(&unique("rotor-dyn"), guid, Some(uri), callbacks(), false)
-}
-
-/// Resources of an FMU of the blade `toml` (written as `blade.toml`) with `stations` aero
-/// stations, and its GUID.
-fn blade_resources(tag: &str, toml: &str, stations: usize) -> (std::path::PathBuf, CString) {
-    let dir = std::env::temp_dir().join(format!("ffr-blade-{tag}-{}", std::process::id())).join("resources");
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("blade.toml"), toml).unwrap();
-    std::fs::write(dir.join(config::CONFIG_FILE), config::config_text(Some("blade.toml"), None, Some(stations))).unwrap();
-    let guid = CString::new(config::load(Some(&dir)).unwrap().guid).unwrap();
-    (dir, guid)
 }
 
 /// tests/fixtures/fmu_uniform.toml as text.

@@ -302,11 +302,10 @@ impl Instance {
         if self.state == State::InitializationMode {
             self.ensure_sim()?;
         }
-        let Some(sim) = self.sim.as_ref() else { return Ok(()) };
-        sim.outputs(&mut self.outputs);
         // the shaft frame: S = Ry(−β_p) Rx(θ − θ_file) P
         let frame = self.frame_now();
         let Some(sim) = self.sim.as_ref() else { return Ok(()) };
+        sim.outputs(&mut self.outputs);
         let r = frame.shaft_from_root;
         let out = &self.outputs;
         let put = |s: &mut [f64], v: Vector3<f64>| s.copy_from_slice(v.as_slice());

@@ -163,3 +163,14 @@ impl Fmu {
         v
     }
 }
+
+/// Resources of an FMU of the blade `toml` (written as `blade.toml`) with `stations` aero
+/// stations, and its GUID.
+pub fn blade_resources(tag: &str, toml: &str, stations: usize) -> (std::path::PathBuf, CString) {
+    let dir = std::env::temp_dir().join(format!("ffr-blade-{tag}-{}", std::process::id())).join("resources");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("blade.toml"), toml).unwrap();
+    std::fs::write(dir.join(config::CONFIG_FILE), config::config_text(Some("blade.toml"), None, Some(stations))).unwrap();
+    let guid = CString::new(config::load(Some(&dir)).unwrap().guid).unwrap();
+    (dir, guid)
+}
