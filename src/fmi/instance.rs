@@ -241,7 +241,7 @@ impl Instance {
         if self.state == State::InitializationMode {
             self.ensure_sim()?;
         }
-        let Some(sim) = self.sim.as_ref() else { return Ok(()) };
+        let Some(sim) = self.sim.as_mut() else { return Ok(()) };
         sim.outputs(&mut self.outputs);
         // in root mode: a hub at rest with the blade file's pitch
         let frame = self.rotor_now.frame(&self.fmu.blade.rotor);

@@ -28,6 +28,13 @@ impl HubMotion {
         let w = tilde(&self.omega);
         Field { beta: self.gravity - self.acc, a: tilde(&self.omega_dot) + w * w }
     }
+
+    /// The change of [`Self::field`] for a change `d` of the motion (its derivative along
+    /// `d`): dβ = dg − da₀, dÃ = dω̇̃ + dω̃ ω̃ + ω̃ dω̃.
+    pub fn field_tangent(&self, d: &HubMotion) -> Field {
+        let (w, dw) = (tilde(&self.omega), tilde(&d.omega));
+        Field { beta: d.gravity - d.acc, a: tilde(&d.omega_dot) + dw * w + w * dw }
+    }
 }
 
 /// A uniform body-acceleration field b(u) = β − Ã u per unit mass, the steady load of the

@@ -9,9 +9,11 @@
 //! serialising a state touch nothing else. K, C and the steady load come from the one
 //! evaluation of the invariants ([`Invariants`]); the integrator only holds their values.
 
-use crate::linalg::{Factor, Matrix, SingularPivot};
+use crate::linalg::{tilde, Factor, Matrix, SingularPivot};
+use crate::model::hub::N_FIELD_BASIS;
 use crate::model::invariants::Invariants;
 use crate::model::HubMotion;
+use nalgebra::Vector3;
 
 /// Generalised-α coefficients.
 #[derive(Clone, Copy, Debug)]
@@ -58,6 +60,14 @@ struct Scratch {
     t2: Vec<f64>,
 }
 
+/// The consistent acceleration of the outputs and the work vectors of its tangents, apart
+/// from the state (the next step needs the algorithmic acceleration `state.a`).
+#[derive(Clone, Debug)]
+struct OutputScratch {
+    a: Vec<f64>,
+    t: Vec<f64>,
+}
+
 /// The integrator over one storage type: the current K, C and loads, the factorisations,
 /// the state and the scratch.
 #[derive(Clone)]
@@ -78,6 +88,7 @@ pub struct Core<M, F> {
     /// A copy of the state to return to when a step fails.
     saved: Coordinates,
     scratch: Scratch,
+    out: OutputScratch,
 }
 
 impl<M: Matrix, F: Factor<M>> Core<M, F> {
@@ -98,6 +109,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             state: Coordinates::zeros(m),
             saved: Coordinates::zeros(m),
             scratch: Scratch { r: vec![0.0; m], t1: vec![0.0; m], t2: vec![0.0; m] },
+            out: OutputScratch { a: vec![0.0; m], t: vec![0.0; m] },
         })
     }
 
@@ -157,6 +169,78 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             st.a[i] = self.f[i] - sc.t1[i] - sc.t2[i];
         }
         self.mass_lu.solve_in_place(&mut st.a);
+    }
+
+    /// The acceleration consistent with the state under the current K, C and f,
+    /// M⁻¹ (f − C v − K x), for the outputs (the state's own `a` is the generalised-α
+    /// algorithmic acceleration, which lags the communication point by (α_f − α_m) h and
+    /// overshoots a jump of the load by 1/(1 − α_m); docs/theory.md §9). No allocation.
+    pub fn output_acceleration(&mut self) -> &[f64] {
+        let (st, sc, o) = (&self.state, &mut self.scratch, &mut self.out);
+        self.k.mul_vec(&st.x, &mut sc.t1);
+        self.c.mul_vec(&st.v, &mut sc.t2);
+        for i in 0..self.m {
+            o.a[i] = self.f[i] - sc.t1[i] - sc.t2[i];
+        }
+        self.mass_lu.solve_in_place(&mut o.a);
+        &self.out.a
+    }
+
+    /// The last [`Self::output_acceleration`].
+    pub fn consistent(&self) -> &[f64] {
+        &self.out.a
+    }
+
+    /// The change of the consistent acceleration at the current state for a change of the
+    /// motion's field coefficients `dc`, of the angular velocity `dw` and of the packed station
+    /// loads `dl` (load columns `columns`, as [`Self::set_loads`]):
+    /// da = M⁻¹ (Σ dc_b (Q_b − K'_b x) − G(dω) v + Σ dl_i (b_i − K_load,i x)), K'_b = K_geo,b (+ P_ij
+    /// for the entries of Ã): exact, the consistent acceleration being affine in (c, ω, l). Into
+    /// `da`; no allocation.
+    pub fn acceleration_tangent(
+        &mut self,
+        inv: &Invariants<M>,
+        columns: &[f64],
+        dc: &[f64; N_FIELD_BASIS],
+        dw: &Vector3<f64>,
+        dl: &[f64],
+        da: &mut [f64],
+    ) {
+        let (st, o) = (&self.state, &mut self.out);
+        da.iter_mut().for_each(|x| *x = 0.0);
+        let m = self.m;
+        let mut sub = |mat: &M, y: &[f64], scale: f64, da: &mut [f64]| {
+            mat.mul_vec(y, &mut o.t);
+            da.iter_mut().zip(&o.t).for_each(|(d, t)| *d -= scale * t);
+        };
+        for (b, &cb) in dc.iter().enumerate() {
+            if cb == 0.0 {
+                continue;
+            }
+            da.iter_mut().zip(&inv.q_field[b]).for_each(|(d, q)| *d += cb * q);
+            sub(&inv.k_geo[b], &st.x, cb, da);
+            if b >= 3 {
+                sub(&inv.p[b - 3], &st.x, cb, da);
+            }
+        }
+        let w = tilde(dw);
+        for i in 0..3 {
+            for j in 0..3 {
+                if w[(i, j)] != 0.0 {
+                    sub(&inv.p[3 * i + j], &st.v, 2.0 * w[(i, j)], da);
+                }
+            }
+        }
+        for (i, &l) in dl.iter().enumerate() {
+            if l == 0.0 {
+                continue;
+            }
+            da.iter_mut().zip(&columns[i * m..(i + 1) * m]).for_each(|(d, b)| *d += l * b);
+            if let Some(kl) = inv.k_load.get(i) {
+                sub(kl, &st.x, l, da);
+            }
+        }
+        self.mass_lu.solve_in_place(da);
     }
 
     /// One step of length h (S factorised for h).

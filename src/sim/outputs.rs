@@ -84,15 +84,24 @@ impl OutputMap {
         }
     }
 
-    /// Evaluates every output for the hub motion, the station loads and the coordinates
-    /// x, ẋ, ẍ (no allocation).
-    pub fn evaluate<L: StationLoads + ?Sized>(&self, motion: &HubMotion, loads: &L, x: &[f64], v: &[f64], a: &[f64], out: &mut Outputs) {
+    /// The root force and moment (root frame, about the root origin) for the field
+    /// coefficients `c` and angular velocity `omega` of a hub motion, the station loads and
+    /// the coordinates x, ẋ, ẍ: external minus inertial resultant. Linear in (c, ω, loads, ẍ)
+    /// jointly at fixed (x, ẋ), so the same function of their changes is its exact tangent.
+    pub fn root_loads<L: StationLoads + ?Sized>(
+        &self,
+        c: &[f64; N_FIELD_BASIS],
+        omega: &Vector3<f64>,
+        loads: &L,
+        x: &[f64],
+        v: &[f64],
+        a: &[f64],
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let m = self.m;
         let row = |maps: &[f64], r: usize, y: &[f64]| dot(&maps[r * m..(r + 1) * m], y);
         let vec3 = |maps: &[f64], r0: usize, y: &[f64]| Vector3::new(row(maps, r0, y), row(maps, r0 + 1, y), row(maps, r0 + 2, y));
         // inertial resultant [force; moment]
         let mut inertial = [0.0; 6];
-        let c = motion.field().coefficients();
         for (b, cb) in c.iter().enumerate() {
             if *cb != 0.0 {
                 for (r, acc) in inertial.iter_mut().enumerate() {
@@ -101,7 +110,7 @@ impl OutputMap {
             }
         }
         for k in 0..3 {
-            let wk = motion.omega[k];
+            let wk = omega[k];
             if wk != 0.0 {
                 for (r, acc) in inertial.iter_mut().enumerate() {
                     *acc += wk * row(&self.inertial_qd, 6 * k + r, v);
@@ -122,8 +131,16 @@ impl OutputMap {
             fe += w * f;
             me += (self.aero_point[j] + vec3(&self.aero_disp, 3 * j, x)).cross(&f) + w * mj;
         }
-        out.root_force = fe - Vector3::new(inertial[0], inertial[1], inertial[2]);
-        out.root_moment = me - Vector3::new(inertial[3], inertial[4], inertial[5]);
+        (fe - Vector3::new(inertial[0], inertial[1], inertial[2]), me - Vector3::new(inertial[3], inertial[4], inertial[5]))
+    }
+
+    /// Evaluates every output for the hub motion, the station loads and the coordinates
+    /// x, ẋ, ẍ (no allocation).
+    pub fn evaluate<L: StationLoads + ?Sized>(&self, motion: &HubMotion, loads: &L, x: &[f64], v: &[f64], a: &[f64], out: &mut Outputs) {
+        let m = self.m;
+        let row = |maps: &[f64], r: usize, y: &[f64]| dot(&maps[r * m..(r + 1) * m], y);
+        let vec3 = |maps: &[f64], r0: usize, y: &[f64]| Vector3::new(row(maps, r0, y), row(maps, r0 + 1, y), row(maps, r0 + 2, y));
+        (out.root_force, out.root_moment) = self.root_loads(&motion.field().coefficients(), &motion.omega, loads, x, v, a);
         out.tip_disp = vec3(&self.tip, 0, x);
         out.tip_rot = vec3(&self.tip, 3, x);
         for j in 0..self.stations {

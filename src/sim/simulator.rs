@@ -20,6 +20,7 @@ use super::signals::{Inputs, Outputs};
 use crate::linalg::{Band, BandLu, Dense, DenseLu};
 use crate::model::invariants::DampingTerm;
 use crate::model::{steady_rotation, Blade, FfrModel, HubMotion};
+use nalgebra::Vector3;
 
 // one per simulator, so the modal variant's size costs nothing worth a box
 #[allow(clippy::large_enum_variant)]
@@ -72,6 +73,11 @@ pub struct Simulator {
     varying: Inputs,
     /// Outputs as linear maps of the integrator's coordinates.
     out_map: OutputMap,
+    /// Work vectors of the tangents: the acceleration change, the packed station loads'.
+    tangent: Vec<f64>,
+    dl: Vec<f64>,
+    /// Station loads all zero (of this blade's station count).
+    zero_loads: Inputs,
 }
 
 impl Simulator {
@@ -104,6 +110,10 @@ impl Simulator {
                 (Backend::Modal { core, reduced, b }, out_map)
             }
         };
+        let m_coords = match &backend {
+            Backend::Nodal(c) => c.m,
+            Backend::Modal { core, .. } => core.m,
+        };
         Ok(Simulator {
             params: AlphaCoefficients::new(options.rho_inf),
             backend,
@@ -114,6 +124,9 @@ impl Simulator {
             factored: None,
             inputs: Inputs::new(ns, HubMotion::default()),
             varying: Inputs::new(ns, HubMotion::default()),
+            tangent: vec![0.0; m_coords],
+            dl: vec![0.0; 6 * ns],
+            zero_loads: Inputs::new(ns, HubMotion::default()),
             model,
             options,
         })
@@ -312,9 +325,65 @@ impl Simulator {
         Ok(())
     }
 
-    /// Outputs at the current time and inputs, into preallocated `out`.
-    pub fn outputs(&self, out: &mut Outputs) {
-        let (x, v, a) = self.state();
-        self.out_map.evaluate(&self.inputs.motion, &self.inputs, x, v, a, out);
+    /// Outputs at the current time and inputs, into preallocated `out`. The root loads use
+    /// the acceleration consistent with the state and these inputs, M⁻¹ (f − C v − K x), not
+    /// the integrator's algorithmic one (docs/theory.md §9): K, C and f are brought up to
+    /// date with the inputs first (nothing to do when they are those of the last internal
+    /// step). No allocation.
+    pub fn outputs(&mut self, out: &mut Outputs) {
+        let inputs = std::mem::replace(&mut self.inputs, Inputs::new(0, HubMotion::default()));
+        self.assemble(&inputs);
+        self.inputs = inputs;
+        let (map, u) = (&self.out_map, &self.inputs);
+        with_form!(self, core, _inv, _b => {
+            core.output_acceleration();
+            let (x, v, a) = (&core.state.x, &core.state.v, core.consistent());
+            map.evaluate(&u.motion, u, x, v, a, out);
+        });
+    }
+
+    /// The change of the root force and moment (root frame, about the root origin) at the
+    /// current state and inputs for a change `dmotion` of the root motion and `dloads` of the
+    /// station loads (its motion part unused; of this blade's station count): the exact derivative of [`Self::outputs`]'
+    /// root loads along that direction (the state held). No allocation.
+    pub fn root_load_tangent(&mut self, dmotion: &HubMotion, dloads: &Inputs) -> (Vector3<f64>, Vector3<f64>) {
+        let dc = self.inputs.motion.field_tangent(dmotion).coefficients();
+        debug_assert_eq!(dloads.stations(), self.model.aero.station_count());
+        let mut da = std::mem::take(&mut self.tangent);
+        for (d, l) in self.dl.iter_mut().zip(dloads.packed_loads()) {
+            *d = l;
+        }
+        let (map, dl) = (&self.out_map, &self.dl);
+        let r = with_form!(self, core, inv, b => {
+            core.acceleration_tangent(inv, b, &dc, &dmotion.omega, dl, &mut da);
+            map.root_loads(&dc, &dmotion.omega, dloads, &core.state.x, &core.state.v, &da)
+        });
+        self.tangent = da;
+        r
+    }
+
+    /// The blade's instantaneous interface mass at the root, root frame, about the root
+    /// origin: M_I = −∂[F; M]/∂[a₀; ω̇] of the root loads at the current state (6 × 6, row
+    /// r, column k), M_RR − H M_ff⁻¹ M_fR to first order in the deformation — the inertia a
+    /// hub feels at once, the elastic blade's response to a jump in the root acceleration
+    /// being none at the instant of the jump (docs/theory.md §9). No allocation.
+    pub fn interface_mass(&mut self) -> [[f64; 6]; 6] {
+        let mut m = [[0.0; 6]; 6];
+        let zero = std::mem::replace(&mut self.zero_loads, Inputs::new(0, HubMotion::default()));
+        for k in 0..6 {
+            let mut d = HubMotion::default();
+            if k < 3 {
+                d.acc[k] = 1.0;
+            } else {
+                d.omega_dot[k - 3] = 1.0;
+            }
+            let (f, mo) = self.root_load_tangent(&d, &zero);
+            for r in 0..3 {
+                m[r][k] = -f[r];
+                m[r + 3][k] = -mo[r];
+            }
+        }
+        self.zero_loads = zero;
+        m
     }
 }

@@ -1,0 +1,102 @@
+//! Two-way coupling (issue 21): the outputs' acceleration and the blade's interface inertia.
+//! Expected values from closed forms: the particular solution of the semi-discrete equations
+//! under a sinusoidal root acceleration, the effective modal masses of a uniform cantilever
+//! (φ_i = cosh βx − cos βx − σ(sinh βx − sin βx): m_eff,i / m = (2σ_i / β_i L)²) and the
+//! linearity of the loads in the root accelerations.
+
+mod common;
+use common::*;
+use ffr_blade::linalg::{Band, BandLu};
+use ffr_blade::model::*;
+use ffr_blade::sim::*;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+fn options(form: Form, h: f64) -> DynamicsOptions {
+    DynamicsOptions { rho_inf: 0.8, h_max: h, form, initial: InitialState::Rest, model: ModelOptions::default() }
+}
+
+fn lag_blade() -> Blade {
+    let u = Uniform { length: 5.0, mass: 7.0, ei_flap: 2e5, ei_lag: 2e4, gj: 1e4, ea: 1e8, m_xixi: 1e-3, m_etaeta: 1e-3, elements: 16 };
+    uniform_blade(&u)
+}
+
+/// Largest |root force y − its value on the particular solution| over 0.4 s of a root
+/// acceleration a₀ = A sin(ωt) ŷ, integrated at step h (communication step h).
+fn particular_solution_error(h: f64) -> (f64, f64) {
+    let blade = lag_blade();
+    let (amp, w) = (1e-3, 2.0 * PI * 2.0);
+    let mut sim = Simulator::new(&blade, options(Form::Nodal, h)).unwrap();
+    let mut oracle = Simulator::new(&blade, options(Form::Nodal, h)).unwrap();
+    let ns = sim.model.aero.station_count();
+    let n = sim.model.n;
+    // q_p(t) = −A sin(ωt) Z, (K_s − ω² M) Z = Q_y (the steady load of β = e_y); the O(A²) stress
+    // stiffening of the lateral field is left out (A = 1 mm/s²)
+    let inv = &sim.model.inv;
+    let mut a = Band::zeros(n, inv.mass.kd());
+    a.set_combination(&[(1.0, &inv.k_s), (-w * w, &inv.mass)]);
+    let mut lu = BandLu::new(n, inv.mass.kd());
+    lu.factor(&a).unwrap();
+    let mut z = inv.q_field[1].clone();
+    lu.solve(&mut z);
+    let motion = |t: f64| HubMotion { acc: Vector3::new(0.0, amp * (w * t).sin(), 0.0), ..Default::default() };
+    let exact = |t: f64| -> (Vec<f64>, Vec<f64>) {
+        (z.iter().map(|zi| -amp * (w * t).sin() * zi).collect(), z.iter().map(|zi| -amp * w * (w * t).cos() * zi).collect())
+    };
+    let u0 = Inputs::new(ns, motion(0.0));
+    sim.initialize(0.0, &u0).unwrap();
+    let (x0, v0) = exact(0.0);
+    sim.set_state_consistent(0.0, &x0, &v0).unwrap();
+    oracle.initialize(0.0, &u0).unwrap();
+    let (mut out, mut want) = (Outputs::new(ns), Outputs::new(ns));
+    let (mut err, mut peak) = (0.0f64, 0.0f64);
+    let steps = (0.4 / h).round() as usize;
+    for k in 1..=steps {
+        sim.step_varying(h, &mut |t, buf| buf.motion = motion(t)).unwrap();
+        let t = k as f64 * h;
+        sim.outputs(&mut out);
+        let (x, v) = exact(t);
+        oracle.set_inputs(&Inputs::new(ns, motion(t))).unwrap();
+        oracle.set_state_consistent(t, &x, &v).unwrap();
+        oracle.outputs(&mut want);
+        err = err.max((out.root_force[1] - want.root_force[1]).abs());
+        peak = peak.max(want.root_force[1].abs());
+    }
+    (err, peak)
+}
+
+#[test]
+fn the_root_loads_converge_at_second_order_on_a_smooth_root_acceleration() {
+    let e: Vec<(f64, f64)> = [2e-3, 1e-3, 5e-4].iter().map(|h| particular_solution_error(*h)).collect();
+    for (k, pair) in e.windows(2).enumerate() {
+        let ratio = pair[0].0 / pair[1].0;
+        eprintln!("h/{}: error {:.3e} of peak {:.3e}, ratio {ratio:.2}", 1 << k, pair[0].0, pair[0].1);
+        assert!(ratio > 3.2, "halving h divides the root-force error by {ratio:.2}, not ~4 (second order): {e:?}");
+    }
+    assert!(e[1].0 < 1e-2 * e[1].1, "error {:.3e} of peak {:.3e} at h = 1 ms", e[1].0, e[1].1);
+}
+
+#[test]
+fn after_a_jump_in_the_root_angular_acceleration_the_moment_opposes_it_from_the_first_step() {
+    let blade = lag_blade();
+    let mut sim = Simulator::new(&blade, options(Form::Nodal, 1e-3)).unwrap();
+    let ns = sim.model.aero.station_count();
+    sim.initialize(0.0, &Inputs::new(ns, HubMotion::default())).unwrap();
+    let jump = HubMotion { omega_dot: Vector3::new(0.0, 0.0, 10.0), ..Default::default() };
+    let inputs = Inputs::new(ns, jump);
+    // rigid inertia about the root lag axis, closed form: m L³ / 3
+    let i_b = 7.0 * 5f64.powi(3) / 3.0;
+    let mut out = Outputs::new(ns);
+    let mut last = 0.0;
+    for k in 0..6 {
+        sim.step(&inputs, 1e-3).unwrap();
+        sim.outputs(&mut out);
+        let mz = out.root_moment[2];
+        eprintln!("step {k}: root moment z {mz:.4} N·m (rigid −I Ω̇ = {:.1})", -i_b * 10.0);
+        assert!(mz < 0.0 && mz <= last, "step {k}: the root moment {mz} does not grow against the acceleration (before it: {last})");
+        if k == 0 {
+            assert!(mz.abs() < 0.05 * i_b * 10.0, "the first answer {mz} is not the small instantaneous inertia's");
+        }
+        last = mz;
+    }
+}
