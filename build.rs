@@ -33,11 +33,17 @@ fn camel(id: &str) -> String {
 /// What a variable addresses: inputs and outputs get consecutive packed indices in the order
 /// they are declared (`counter`), parameters the `Param` named after their id, calculated
 /// parameters the `slot` the definition names.
-fn slot(v: &toml::Value, counters: &mut (i64, i64), rotor: &mut (i64, i64)) -> String {
+fn slot(v: &toml::Value, counters: &mut (i64, i64), rotor: &mut (i64, i64), interface: &mut i64) -> String {
     let size = v.get("size").and_then(|x| x.as_integer()).unwrap_or(0).max(1);
     let id = s(v, "id").expect("id");
     let grouped = s(v, "group").as_deref() == Some("rotor");
+    let coupling = s(v, "group").as_deref() == Some("interface");
     match s(v, "causality").expect("causality").as_str() {
+        // the interface inertia and the inertia-free loads (group = "interface", sim::coupling)
+        "output" if coupling => {
+            *interface += size;
+            format!("SlotDef::InterfaceOutput({})", *interface - size)
+        }
         // the rotor-mode variables (group = "rotor") are the FMU's own, packed apart
         "input" if grouped => {
             rotor.0 += size;
@@ -94,11 +100,34 @@ fn bounds(v: &toml::Value) -> (Option<String>, Option<String>) {
     (Some("1".into()), Some(c.len().to_string()))
 }
 
-fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64), rotor: &mut (i64, i64)) -> String {
+/// The inputs an output depends on directly (`depends_on`: input ids), checked to name inputs.
+fn depends_on(v: &toml::Value, inputs: &[String]) -> Vec<String> {
+    let id = s(v, "id").unwrap_or_default();
+    let list: Vec<String> = v
+        .get("depends_on")
+        .and_then(|c| c.as_array())
+        .map(|c| c.iter().map(|x| x.as_str().expect("depends_on holds input ids").to_string()).collect())
+        .unwrap_or_default();
+    for d in &list {
+        assert!(inputs.contains(d), "variables.toml: {id}: depends_on names {d}, which is not an input");
+    }
+    assert!(list.is_empty() || s(v, "causality").as_deref() == Some("output"), "variables.toml: {id}: only outputs have depends_on");
+    list
+}
+
+fn var_def(
+    v: &toml::Value,
+    station: bool,
+    counters: &mut (i64, i64),
+    rotor: &mut (i64, i64),
+    interface: &mut i64,
+    inputs: &[String],
+) -> String {
     let int = |k: &str| v.get(k).and_then(|x| x.as_integer()).unwrap_or_else(|| panic!("variables.toml: `{k}` missing in {v:?}"));
     let (min, max) = bounds(v);
+    let deps: Vec<String> = depends_on(v, inputs).iter().map(|d| format!("{d:?}")).collect();
     format!(
-        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, min: {}, max: {}, description: {:?}, declared_type: {}, choices: &[{}], slot: {} }},\n",
+        "VarDef {{ id: {:?}, name: {:?}, size: {}, vr: {}, ty: VarType::{}, causality: {:?}, variability: {:?}, unit: {}, start: {}, min: {}, max: {}, description: {:?}, declared_type: {}, choices: &[{}], depends_on: &[{}], slot: {} }},\n",
         s(v, "id").expect("id"),
         s(v, "name").expect("name"),
         int("size"),
@@ -113,7 +142,8 @@ fn var_def(v: &toml::Value, station: bool, counters: &mut (i64, i64), rotor: &mu
         s(v, "description").unwrap_or_default(),
         opt(s(v, "declared_type")),
         choices(v).iter().map(|c| format!("{c:?}")).collect::<Vec<_>>().join(", "),
-        slot(v, counters, rotor),
+        deps.join(", "),
+        slot(v, counters, rotor, interface),
     )
 }
 
@@ -133,16 +163,25 @@ fn main() {
     let list = |k: &str| doc.get(k).and_then(|x| x.as_array()).unwrap_or(&empty).clone();
     let mut fixed = (0, 0);
     let mut rotor = (0, 0);
+    let mut interface = 0;
+    let inputs: Vec<String> = list("variable")
+        .iter()
+        .chain(list("station_variable").iter())
+        .filter(|v| s(v, "causality").as_deref() == Some("input"))
+        .map(|v| s(v, "id").unwrap())
+        .collect();
     out.push_str("pub const VARIABLES: &[VarDef] = &[\n");
     for v in &list("variable") {
-        out.push_str(&var_def(v, false, &mut fixed, &mut rotor));
+        out.push_str(&var_def(v, false, &mut fixed, &mut rotor, &mut interface, &inputs));
     }
     let mut station = (0, 0);
     let mut station_rotor = (0, 0);
+    let mut station_interface = 0;
     out.push_str("];\npub const STATION_VARIABLES: &[VarDef] = &[\n");
     for v in &list("station_variable") {
-        out.push_str(&var_def(v, true, &mut station, &mut station_rotor));
+        out.push_str(&var_def(v, true, &mut station, &mut station_rotor, &mut station_interface, &inputs));
     }
+    assert!(station_interface == 0, "variables.toml: no station variable is of group interface");
     assert!(station_rotor.0 == 0, "variables.toml: a station variable of group rotor must be an output");
     out.push_str("];\n");
     // the packed layouts these declarations imply (checked against sim::signals)
@@ -153,6 +192,7 @@ fn main() {
     writeln!(out, "pub const ROTOR_INPUTS: usize = {};", rotor.0).unwrap();
     writeln!(out, "pub const ROTOR_OUTPUTS: usize = {};", rotor.1).unwrap();
     writeln!(out, "pub const STATION_ROTOR_OUTPUTS: usize = {};", station_rotor.1).unwrap();
+    writeln!(out, "pub const DECLARED_INTERFACE_OUTPUTS: usize = {interface};").unwrap();
     // the parameters, one variant each
     out.push_str("/// The FMU's parameters, one per `parameter` of variables.toml.\n#[derive(Clone, Copy, Debug, PartialEq, Eq)]\npub enum Param {\n");
     for v in list("variable").iter().filter(|v| s(v, "causality").as_deref() == Some("parameter")) {

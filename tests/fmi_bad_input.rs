@@ -440,9 +440,13 @@ fn allowed_outcome(f: Func, st: St) -> Want {
         ExitInitializationMode => Want::ok("StepComplete"),
         Terminate => Want::ok("Terminated"),
         Reset => Want::ok("Instantiated"),
-        // not provided: providesDirectionalDerivative = false, maxOutputDerivativeOrder = 0;
-        // an error, so the error state afterwards
-        GetDirectionalDerivative | GetRealOutputDerivatives => Want::error(&[f.name()], "error state"),
+        // in Initialization Mode with the default initial_state = steady the initial deflection
+        // depends on the inputs, and the FMU refuses rather than answer with the state held
+        // (docs/fmu.md); at a communication point it is provided
+        GetDirectionalDerivative if st == St::IM => Want::error(&[f.name()], "error state"),
+        GetDirectionalDerivative => Want::ok(st.imp()),
+        // not provided: maxOutputDerivativeOrder = 0; an error, so the error state afterwards
+        GetRealOutputDerivatives => Want::error(&[f.name()], "error state"),
         // "If a status is required which cannot be retrieved by the slave it returns fmi2Discard"
         GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => Want::ok_or_discard(st.imp()),
         _ => Want::ok(st.imp()),
@@ -1014,7 +1018,7 @@ fn g_null_pointers() -> Vec<Case> {
         Want::ok("InitializationMode"),
         || unsafe { fmi2SetDebugLogging(f.c, 1, 0, null()) },
     ));
-    // the functions this FMU does not provide, with NULL arrays: still an error, no crash
+    // NULL arrays of non-zero length: an error, no crash
     let f = make(St::SC, true);
     out.push(check(
         &f,

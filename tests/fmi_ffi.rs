@@ -478,34 +478,16 @@ fn perturbed(x: f64) -> f64 {
 }
 
 #[test]
-fn declared_dependencies_match_a_perturbation_of_every_input() {
-    // issue 13 (b), (c): at a communication point no output changes when an input is set
-    // (the XML declares dependencies=""); in Initialization Mode every input changes every
-    // initial load and deflection (declared so) and no station velocity (declared none)
+fn declared_initial_dependencies_match_a_perturbation_of_every_input() {
+    // issue 13 (c): in Initialization Mode every input changes every initial load and
+    // deflection (declared so) and no station velocity (declared none); the dependencies at a
+    // communication point are checked in tests/fmi_coupling.rs
     let (inputs, outputs) = inputs_and_outputs();
     let base = |f: &Fmu| {
         assert_eq!(set(f, VR_HUB_OMEGA + 2, 40.0), fmi2OK);
         assert_eq!(set(f, VR_HUB_GRAVITY + 2, -9.81), fmi2OK);
         assert_eq!(set(f, aero_force_z(5), 300.0), fmi2OK);
     };
-    // a communication point after a few steps
-    let f = initialised();
-    base(&f);
-    for n in 0..5 {
-        unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
-    }
-    let before = read_all(&f, &outputs);
-    for &vr in &inputs {
-        let x = get(&f, vr);
-        assert_eq!(set(&f, vr, perturbed(x)), fmi2OK);
-        let after = read_all(&f, &outputs);
-        assert_eq!(after, before, "input vr {vr} set at a communication point changed an output before the next step");
-        assert_eq!(set(&f, vr, x), fmi2OK);
-    }
-    // and the next step sees the inputs: the step after a perturbed one differs
-    assert_eq!(set(&f, aero_force_z(5), 900.0), fmi2OK);
-    unsafe { assert_eq!(fmi2DoStep(f.c, 0.01, 2e-3, 0), fmi2OK) };
-    assert_ne!(read_all(&f, &outputs), before);
     // Initialization Mode
     let f = instantiate(&guid()).unwrap();
     unsafe {

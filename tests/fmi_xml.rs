@@ -81,9 +81,10 @@ fn xml_and_value_reference_table_agree() {
         let (vars, outputs, initial, guid) = parse(&xml);
         assert_eq!(guid, "{guid}");
         // 12 hub inputs, 18 rotor-mode inputs, 12 fixed outputs, 6 shaft-frame root loads,
-        // 10 parameters, the station count; per station force 3, moment 3, disp 3, vel 3,
-        // rot 3, s 1, offset 2 and the shaft-frame position, velocity, chord and normal 3 each
-        assert_eq!(vars.len(), 12 + 18 + 12 + 6 + 10 + 1 + 30 * stations);
+        // the interface masses (2 × 36) and inertia-free loads (2 × 6), 10 parameters, the
+        // station count; per station force 3, moment 3, disp 3, vel 3, rot 3, s 1, offset 2 and
+        // the shaft-frame position, velocity, chord and normal 3 each
+        assert_eq!(vars.len(), 12 + 18 + 12 + 6 + 84 + 10 + 1 + 30 * stations);
         let mut seen = std::collections::HashSet::new();
         for v in &vars {
             assert!(seen.insert(v.vr), "value reference {} twice", v.vr);
@@ -94,7 +95,8 @@ fn xml_and_value_reference_table_agree() {
             assert_eq!(r.def.ty.xml_element(), v.ty, "{}", v.name);
             // inputs and outputs map into the right vectors
             match (v.causality.as_str(), r.slot) {
-                ("input", Slot::Input(_) | Slot::RotorInput(_)) | ("output", Slot::Output(_) | Slot::RotorOutput(_)) => {}
+                ("input", Slot::Input(_) | Slot::RotorInput(_))
+                | ("output", Slot::Output(_) | Slot::RotorOutput(_) | Slot::InterfaceOutput(_)) => {}
                 ("input", s) | ("output", s) => panic!("{} maps to {s:?}", v.name),
                 _ => {}
             }
@@ -107,17 +109,41 @@ fn xml_and_value_reference_table_agree() {
         let n_in = vars.iter().filter(|v| v.causality == "input").count();
         let n_out = vars.iter().filter(|v| v.causality == "output").count();
         assert_eq!(n_in, 12 + 18 + 6 * stations);
-        assert_eq!(n_out, 12 + 6 + 21 * stations);
+        assert_eq!(n_out, 12 + 6 + 84 + 21 * stations);
         assert_eq!(outputs.len(), n_out);
-        // at a communication point no output depends directly on an input (they are the
-        // state's; tests/fmi_ffi.rs perturbs every input to check it); in Initialization Mode
-        // every output depends on every input (the steady initial state), except the station
-        // velocities (zero there)
+        // at a communication point the loads depend directly on every input (the accelerations
+        // through the blade's instantaneous inertia, the velocities, gravity, the station
+        // loads), the elastic motion on none, the root-frame interface mass on none, the
+        // inertia-free root loads on none of the root accelerations; tests/fmi_ffi.rs perturbs
+        // every input to check the declarations against the outputs
         let inputs: Vec<String> =
             vars.iter().enumerate().filter(|(_, v)| v.causality == "input").map(|(i, _)| (i + 1).to_string()).collect();
+        let index_of = |name: &str| vars.iter().position(|v| v.name == name).map(|i| (i + 1).to_string()).unwrap();
         for (idx, deps) in &outputs {
-            assert_eq!(vars[idx - 1].causality, "output");
-            assert!(deps.is_empty(), "{} declares a direct dependency: {deps}", vars[idx - 1].name);
+            let v = &vars[idx - 1];
+            assert_eq!(v.causality, "output");
+            let r = resolve(v.vr, stations).unwrap();
+            let want: Vec<String> = vars
+                .iter()
+                .enumerate()
+                .filter(|(_, u)| u.causality == "input" && r.def.depends_on.contains(&resolve(u.vr, stations).unwrap().def.id))
+                .map(|(i, _)| (i + 1).to_string())
+                .collect();
+            assert_eq!(deps, &want.join(" "), "{}: dependencies against variables.toml's depends_on", v.name);
+            let loads = ["root.force[", "root.moment[", "shaft.force[", "shaft.moment["];
+            if loads.iter().any(|l| v.name.starts_with(l)) {
+                assert_eq!(deps, &inputs.join(" "), "{} depends on every input", v.name);
+            }
+            if v.name.starts_with("tip.") || v.name.starts_with("root.mass_") || v.name.contains("].disp[") || v.name.contains("].rot[") {
+                assert!(deps.is_empty(), "{}: {deps}", v.name);
+            }
+            if v.name.starts_with("root.force_free") {
+                let d: Vec<&str> = deps.split(' ').collect();
+                for acc in ["hub.acc[1]", "hub.omega_dot[3]", "rotor.speed_dot", "rotor.hub_acc[2]"] {
+                    assert!(!d.contains(&index_of(acc).as_str()), "{} depends on {acc}", v.name);
+                }
+                assert!(d.contains(&index_of("hub.omega[3]").as_str()) && d.contains(&index_of("rotor.speed").as_str()));
+            }
         }
         // (the station count and each station's s and offset are calculated parameters)
         assert_eq!(initial.len(), n_out + 1 + 3 * stations, "every output and calculated parameter is an initial unknown");

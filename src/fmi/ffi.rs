@@ -452,15 +452,19 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _u: *const fmi2ValueReference,
-    _nu: usize,
-    _z: *const fmi2ValueReference,
-    _nz: usize,
-    _dv: *const fmi2Real,
-    _dz: *mut fmi2Real,
+    z: *const fmi2ValueReference,
+    nz: usize,
+    u: *const fmi2ValueReference,
+    nu: usize,
+    dv: *const fmi2Real,
+    dz: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2GetDirectionalDerivative", st::GET_VALUES, |_| {
-        Err(Failure::error("fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false)"))
+    call(c, "fmi2GetDirectionalDerivative", st::GET_VALUES, |inst| {
+        let args = || -> Result<_, Failure> {
+            Ok((slice(z, nz, "vUnknown_ref")?, slice(u, nu, "vKnown_ref")?, slice(dv, nu, "dvKnown")?, slice_mut(dz, nz, "dvUnknown")?))
+        };
+        let (z, u, dv, dz) = args().map_err(|f| f.context("fmi2GetDirectionalDerivative"))?;
+        inst.directional_derivative(z, u, dv, dz)
     })
 }
 

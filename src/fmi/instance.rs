@@ -9,12 +9,15 @@
 use super::config::{self, FmuBlade};
 use super::log::Logger;
 use super::params::{FmuParams, Value};
-use super::state::{self, Snapshot};
 use super::status::{Failure, State, Status};
 use super::variables::{resolve, Access, Resolved, Slot};
 use crate::model::Damping;
+use crate::sim::coupling::InterfaceOutputs;
 use crate::sim::rotor::{self, pitch_in_range, taylor, HubFrame, RotorInputs, ShaftOutputs};
 use crate::sim::{DynamicsError, Inputs, Outputs, Simulator};
+
+mod coupling;
+mod saved;
 
 type R<T> = Result<T, Failure>;
 
@@ -42,9 +45,22 @@ pub struct Instance {
     /// The rotor-mode inputs at the time the model stands at (the values set, carried over
     /// the last step with their derivatives): what the shaft-frame outputs are seen with.
     rotor_now: RotorInputs,
+    /// The input variables at the time the model stands at (the values set, carried over the
+    /// last step with their derivatives, overwritten by every value set since): what the
+    /// outputs are evaluated with (their direct feedthrough, docs/fmu.md).
+    inputs_now: Inputs,
+    /// An input was set since the model reached its time (the outputs then see `inputs_now`,
+    /// else the inputs the step ended with, bit for bit).
+    fed_through: bool,
+    /// The simulator's inputs of `inputs_now` (scratch, allocated once).
+    now_buf: Inputs,
     /// The output variables, valid when `outputs_valid`.
     outputs: Outputs,
     outputs_valid: bool,
+    /// The interface mass and inertia-free loads, valid when `interface_valid`.
+    interface: InterfaceOutputs,
+    interface_valid: bool,
+    tangents: coupling::Tangents,
     pub sim: Option<Simulator>,
     sim_params: Option<FmuParams>,
     sim_initialised: bool,
@@ -82,8 +98,14 @@ impl Instance {
             rotor_derivatives: [RotorInputs::default(); 2],
             shaft: ShaftOutputs::new(ns),
             rotor_now: RotorInputs::default(),
+            inputs_now: Inputs::new(ns, Default::default()),
+            fed_through: false,
+            now_buf: Inputs::new(ns, Default::default()),
             outputs: Outputs::new(ns),
             outputs_valid: false,
+            interface: InterfaceOutputs::default(),
+            interface_valid: false,
+            tangents: coupling::Tangents::new(ns),
             sim: None,
             sim_params: None,
             sim_initialised: false,
@@ -190,6 +212,8 @@ impl Instance {
             let sim = self.sim.as_mut().ok_or_else(|| Failure::error("no simulator"))?;
             sim.initialize(t0, &inputs).map_err(|e| Failure::error(format!("cannot compute the initial state: {e}")))?;
             self.rotor_now = self.rotor;
+            self.inputs_now.copy_from(&self.inputs);
+            self.fed_through = false;
             self.time = t0;
             self.sim_initialised = true;
             self.outputs_valid = false;
@@ -224,6 +248,8 @@ impl Instance {
         self.clear_derivatives();
         self.rotor = RotorInputs::default();
         self.rotor_now = RotorInputs::default();
+        self.inputs_now = Inputs::new(ns, Default::default());
+        self.fed_through = false;
         self.start_time = 0.0;
         self.time = 0.0;
         self.state = State::Instantiated;
@@ -242,6 +268,14 @@ impl Instance {
             self.ensure_sim()?;
         }
         let Some(sim) = self.sim.as_mut() else { return Ok(()) };
+        if self.fed_through {
+            self.now_buf.copy_from(&self.inputs_now);
+            if self.params.hub_frame == HubFrame::Rotor {
+                rotor::drive(&self.fmu.blade.rotor, &self.rotor_now, self.params.aero_frame, &mut self.now_buf);
+            }
+            sim.set_inputs(&self.now_buf).map_err(|e| Failure::error(format!("the outputs at the inputs set: {e}")))?;
+        }
+        self.interface_valid = false;
         sim.outputs(&mut self.outputs);
         // in root mode: a hub at rest with the blade file's pitch
         let frame = self.rotor_now.frame(&self.fmu.blade.rotor);
@@ -270,7 +304,9 @@ impl Instance {
             Slot::StationCount => Value::Integer(self.stations() as i32),
             Slot::StationS(i) => Value::Real(self.fmu.blade.aero.stations[i].s),
             Slot::StationOffset(i, k) => Value::Real(self.fmu.blade.aero.stations[i].offset[k]),
-            Slot::Input(_) | Slot::Output(_) | Slot::RotorInput(_) | Slot::RotorOutput(_) => return Err(Self::wrong_type(function, r, vr)),
+            Slot::Input(_) | Slot::Output(_) | Slot::RotorInput(_) | Slot::RotorOutput(_) | Slot::InterfaceOutput(_) => {
+                return Err(Self::wrong_type(function, r, vr))
+            }
         })
     }
 
@@ -289,6 +325,10 @@ impl Instance {
                 Slot::RotorOutput(k) => {
                     self.update_outputs()?;
                     self.shaft.get(k).ok_or_else(|| Failure::error(format!("no shaft output {k}")))?
+                }
+                Slot::InterfaceOutput(k) => {
+                    self.update_interface()?;
+                    self.interface.get(k).ok_or_else(|| Failure::error(format!("no interface output {k}")))?
                 }
                 _ => match self.parameter("fmi2GetReal", &r, *vr, Access::Real)? {
                     Value::Real(x) => x,
@@ -337,6 +377,11 @@ impl Instance {
             self.check_settable(&r, *vr)?;
             match r.slot {
                 Slot::Input(i) if r.def.ty.access() == Access::Real => {
+                    if self.inputs_now.get(i) != Some(*v) {
+                        self.inputs_now.set(i, *v);
+                        self.fed_through = true;
+                        self.outputs_valid = false;
+                    }
                     if self.inputs.get(i) != Some(*v) {
                         self.inputs.set(i, *v);
                         self.input_changed();
@@ -351,6 +396,11 @@ impl Instance {
                             r.name(),
                             self.fmu.blade.rotor.pitch
                         )));
+                    }
+                    if self.rotor_now.get(k) != Some(*v) {
+                        self.rotor_now.set(k, *v);
+                        self.fed_through = true;
+                        self.outputs_valid = false;
                     }
                     if next != self.rotor {
                         self.rotor = next;
@@ -473,6 +523,14 @@ impl Instance {
                 self.time = t + h;
                 self.outputs_valid = false;
                 self.rotor_now = self.rotor.advanced(&self.rotor_derivatives, h);
+                self.inputs_now.copy_from(&self.inputs);
+                let [d1, d2] = &self.derivatives;
+                for i in 0..d1.len() {
+                    if d1[i] != 0.0 || d2[i] != 0.0 {
+                        self.inputs_now.set(i, taylor(self.inputs.get(i).unwrap_or(0.0), d1[i], d2[i], h));
+                    }
+                }
+                self.fed_through = false;
                 self.clear_derivatives();
                 Ok(())
             }
@@ -485,92 +543,5 @@ impl Instance {
             }
             Err(e) => Err(Failure::error(format!("fmi2DoStep: {e}"))),
         }
-    }
-
-    /// What the state bytes hold of this instance.
-    fn snapshot_of(&self) -> Snapshot {
-        let sim = self.sim.as_ref().filter(|_| self.sim_initialised).map(|s| {
-            let (x, v, a) = s.state();
-            (x.to_vec(), v.to_vec(), a.to_vec())
-        });
-        Snapshot {
-            stations: self.stations(),
-            params: self.params,
-            state: self.state,
-            start_time: self.start_time,
-            time: self.time,
-            inputs: (0..self.inputs.len()).map(|i| self.inputs.get(i).unwrap_or(0.0)).collect(),
-            rotor: self.rotor,
-            sim,
-        }
-    }
-
-    /// The serialised state (see `state.rs`).
-    pub fn snapshot(&self) -> Vec<u8> {
-        state::encode(&self.snapshot_of(), &self.fmu.guid)
-    }
-
-    /// Decodes state bytes meant for this instance, without applying them.
-    pub fn decode(&self, bytes: &[u8]) -> R<Snapshot> {
-        state::decode(bytes, &self.fmu.guid, self.stations(), self.inputs.len()).map_err(Failure::error)
-    }
-
-    /// Restores a serialised state.
-    pub fn restore(&mut self, bytes: &[u8]) -> R<()> {
-        let s = self.decode(bytes)?;
-        // Everything that can fail is done or checked before the instance changes, so bytes
-        // that cannot be applied (a model that cannot be built with the stored parameters,
-        // vectors that do not fit it, inputs it refuses) leave it exactly as it was.
-        let mut inputs = self.inputs.clone();
-        for (i, x) in s.inputs.iter().enumerate() {
-            inputs.set(i, *x);
-        }
-        let rotor = s.rotor;
-        if !rotor.is_finite() || !pitch_in_range(&self.fmu.blade.rotor, rotor.pitch) {
-            return Err(Failure::error("the state's rotor inputs are not finite or its pitch is beyond ±90°"));
-        }
-        // Some(None): keep the current simulator (same parameters); Some(Some(new)): replace it
-        let replacement: Option<Option<Simulator>> = match &s.sim {
-            None => None,
-            Some((x, v, a)) => {
-                let built = if self.sim.is_some() && self.sim_params == Some(s.params) { None } else { Some(self.build_sim(&s.params)?) };
-                let sim = built.as_ref().or(self.sim.as_ref()).ok_or_else(|| Failure::error("no simulator"))?;
-                sim.check_state(s.time, x, v, a).map_err(|e| {
-                    Failure::error(format!("the state does not fit this instance's model of {} coordinates: {e}", sim.coordinates()))
-                })?;
-                inputs.check().map_err(|e| Failure::error(DynamicsError::Input(e).to_string()))?;
-                Some(built)
-            }
-        };
-        self.params = s.params;
-        self.start_time = s.start_time;
-        self.inputs = inputs;
-        self.rotor = rotor;
-        self.rotor_now = rotor;
-        self.outputs_valid = false;
-        self.clear_derivatives();
-        match (replacement, &s.sim) {
-            (Some(built), Some((x, v, a))) => {
-                if let Some(sim) = built {
-                    self.sim = Some(sim);
-                    self.sim_params = Some(self.params);
-                }
-                let held = self.sim_inputs();
-                if let Some(sim) = self.sim.as_mut() {
-                    // checked above: neither can fail
-                    sim.set_inputs(&held).map_err(|e| Failure::error(e.to_string()))?;
-                    sim.set_state(s.time, x, v, a).map_err(|e| Failure::error(e.to_string()))?;
-                }
-                self.sim_initialised = true;
-            }
-            _ => {
-                self.sim = None;
-                self.sim_params = None;
-                self.sim_initialised = false;
-            }
-        }
-        self.time = s.time;
-        self.state = s.state;
-        Ok(())
     }
 }

@@ -57,6 +57,9 @@ pub struct VarDef {
     pub declared_type: Option<&'static str>,
     /// A choice parameter's values by name, in code order (else empty).
     pub choices: &'static [&'static str],
+    /// Of an output: the ids of the inputs it depends on directly at a communication point
+    /// (the ModelStructure's dependencies; empty: none).
+    pub depends_on: &'static [&'static str],
     /// What its first component addresses (derived by build.rs).
     pub slot: SlotDef,
 }
@@ -72,6 +75,8 @@ pub enum SlotDef {
     /// variable: offset within the station's rotor outputs).
     RotorInput(usize),
     RotorOutput(usize),
+    /// Index into the interface outputs (`group = "interface"`, `sim::coupling`).
+    InterfaceOutput(usize),
     Param(Param),
     StationCount,
     StationS,
@@ -109,6 +114,7 @@ pub trait Choice: Copy + PartialEq + 'static {
 
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 
+use crate::sim::coupling::INTERFACE_OUTPUTS;
 use crate::sim::rotor::{ROTOR_INPUTS as SIM_ROTOR_INPUTS, SHAFT_OUTPUTS, STATION_SHAFT_OUTPUTS};
 use crate::sim::signals::{FIXED_OUTPUTS, HUB_INPUTS, STATION_INPUTS, STATION_OUTPUTS};
 
@@ -117,6 +123,8 @@ const _: () = assert!(DECLARED_HUB_INPUTS == HUB_INPUTS && DECLARED_FIXED_OUTPUT
 const _: () = assert!(DECLARED_STATION_INPUTS == STATION_INPUTS && DECLARED_STATION_OUTPUTS == STATION_OUTPUTS);
 // and the rotor-mode ones those of sim::rotor
 const _: () = assert!(ROTOR_INPUTS == SIM_ROTOR_INPUTS && ROTOR_OUTPUTS == SHAFT_OUTPUTS && STATION_ROTOR_OUTPUTS == STATION_SHAFT_OUTPUTS);
+// and the interface outputs those of sim::coupling
+const _: () = assert!(DECLARED_INTERFACE_OUTPUTS == INTERFACE_OUTPUTS);
 
 /// What a value reference addresses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -130,6 +138,8 @@ pub enum Slot {
     /// station (load-point position, velocity, section chord and normal axes).
     RotorInput(usize),
     RotorOutput(usize),
+    /// Index into the interface outputs (`sim::coupling::InterfaceOutputs`).
+    InterfaceOutput(usize),
     Param(Param),
     StationCount,
     /// Station i arc length.
@@ -174,6 +184,7 @@ fn slot(def: &VarDef, station: Option<usize>, k: usize) -> Slot {
         SlotDef::Output(o) => Slot::Output(output_base + o + k),
         SlotDef::RotorInput(o) => Slot::RotorInput(o + k),
         SlotDef::RotorOutput(o) => Slot::RotorOutput(rotor_base + o + k),
+        SlotDef::InterfaceOutput(o) => Slot::InterfaceOutput(o + k),
         SlotDef::Param(p) => Slot::Param(p),
         SlotDef::StationCount => Slot::StationCount,
         SlotDef::StationS => Slot::StationS(station.unwrap_or(0)),

@@ -64,7 +64,7 @@ pub fn model_description(guid: &str, description: &str, stations: usize, station
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
+        r#"  <CoSimulation modelIdentifier="{MODEL_IDENTIFIER}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>"#
     );
     x.push_str("  <UnitDefinitions>\n");
     for (name, exps) in UNITS {
@@ -136,19 +136,28 @@ pub fn model_description(guid: &str, description: &str, stations: usize, station
         let _ = writeln!(x, "      <{}{attrs}/>\n    </ScalarVariable>", d.ty.xml_element());
     }
     x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    // Dependencies (README, "The FMU"): at a communication point every output is a
-    // function of the state the last fmi2DoStep reached (evaluated with the inputs held over
-    // that step), so setting an input there changes no output until the next step: no output
-    // depends directly on an input. In Initialization Mode the outputs are those of the
-    // initial state, the steady deflection under the inputs set (initial_state = steady): the
-    // loads and deflections depend on every input, declared in full (conservative for
-    // initial_state = rest); the station velocities are zero there whatever the inputs.
+    // Dependencies (docs/fmu.md, "Direct feedthrough"): at a communication point the outputs
+    // are those of the state the last fmi2DoStep reached, evaluated with the inputs as they
+    // are now; the loads depend directly on the inputs the physics makes them depend on (the
+    // accelerations through the blade's instantaneous inertia, the velocities, gravity and the
+    // station loads), the shaft-frame station motion on the pitch and the rates: each output's
+    // `depends_on` in variables.toml, exact fmi2GetDirectionalDerivative for every pair. In
+    // Initialization Mode the outputs are those of the initial state, the steady deflection
+    // under the inputs set (initial_state = steady): the loads and deflections depend on every
+    // input, declared in full (conservative for initial_state = rest); the station velocities
+    // are zero there whatever the inputs.
     let all_inputs: Vec<String> =
         vars.iter().enumerate().filter(|(_, s)| s.def.causality == "input").map(|(i, _)| (i + 1).to_string()).collect();
     let all_inputs = all_inputs.join(" ");
     x.push_str("    <Outputs>\n");
-    for (i, _) in vars.iter().enumerate().filter(|(_, s)| s.def.causality == "output") {
-        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies=""/>"#, i + 1);
+    for (i, o) in vars.iter().enumerate().filter(|(_, s)| s.def.causality == "output") {
+        let deps: Vec<String> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.def.causality == "input" && o.def.depends_on.contains(&s.def.id))
+            .map(|(k, _)| (k + 1).to_string())
+            .collect();
+        let _ = writeln!(x, r#"      <Unknown index="{}" dependencies="{}"/>"#, i + 1, deps.join(" "));
     }
     x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
     for (i, s) in vars.iter().enumerate().filter(|(_, s)| s.def.causality == "output" || s.def.causality == "calculatedParameter") {

@@ -59,6 +59,10 @@ pub struct RootFrame {
     /// Angular velocity of P relative to the non-rotating hub frame H, P components (rad/s):
     /// Ω about z_S plus the pitch rate about x_P.
     pub omega_from_hub: Vector3<f64>,
+    /// The acceleration of the hub centre (m/s²) and the angular acceleration of the shaft
+    /// frame S (rad/s²), both in S components: what a hub's equations of motion hold.
+    pub shaft_acc: Vector3<f64>,
+    pub shaft_omega_dot: Vector3<f64>,
 }
 
 /// A material point of the blade seen from the rotating shaft frame S.
@@ -129,6 +133,8 @@ pub fn root_frame_turned(rotor: &Rotor, m: &RotorMotion, turn: f64) -> RootFrame
         hub_from_root,
         root_in_shaft: r,
         omega_from_hub,
+        shaft_acc: r_hs.transpose() * m.hub_acc,
+        shaft_omega_dot: a_s,
     }
 }
 

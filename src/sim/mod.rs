@@ -5,6 +5,7 @@
 //! packed input and output vectors the FMU addresses; [`outputs`] evaluates root loads, tip
 //! and station motion as precomputed linear maps of the integrator's coordinates.
 
+pub mod coupling;
 pub mod integrator;
 pub mod options;
 pub mod outputs;

@@ -51,6 +51,12 @@ impl Inputs {
         false
     }
 
+    /// Every value zero (no allocation).
+    pub fn clear(&mut self) {
+        self.motion = HubMotion::default();
+        self.aero_force.iter_mut().chain(self.aero_moment.iter_mut()).for_each(|v| *v = Vector3::zeros());
+    }
+
     /// Copies another set of inputs of the same size in place (no allocation).
     pub fn copy_from(&mut self, o: &Inputs) {
         self.motion = o.motion;
@@ -151,6 +157,12 @@ impl Outputs {
             aero_rot: vec![Vector3::zeros(); stations],
             ..Default::default()
         }
+    }
+
+    /// Every value zero (no allocation).
+    pub fn clear(&mut self) {
+        (self.root_force, self.root_moment, self.tip_disp, self.tip_rot) = Default::default();
+        self.aero_disp.iter_mut().chain(self.aero_vel.iter_mut()).chain(self.aero_rot.iter_mut()).for_each(|v| *v = Vector3::zeros());
     }
 
     /// The value at packed index `index` (see the module documentation).
