@@ -75,7 +75,7 @@ fn lag_equals_flap_minus_one_per_rev_squared() {
 fn spinning_pinned_cable_within_one_percent() {
     // Bir 2009 eq. 8: ω_k = Ω sqrt(k (2k − 1)).
     let blade = ffr_blade::io::load_blade(&fixture("bmodes/04_pinned_free_cable/cable.bmi")).unwrap();
-    assert_eq!(blade.root, RootCondition::Hinged);
+    assert_eq!(blade.root, RootCondition::FREE_HINGES);
     let model = FfrModel::new(&blade, ModelOptions::default());
     for speed in [2.0, 10.0, 30.0] {
         let flap = omegas(&model, &blade.rotor, speed, ModeKind::Flap, 3);

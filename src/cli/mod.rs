@@ -434,8 +434,17 @@ fn run_check(path: Option<&PathBuf>) -> Result<(), String> {
     let fm = FfrModel::new(&blade, ModelOptions::default());
     let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
     let root = match blade.root {
-        crate::model::RootCondition::Cantilevered => "cantilevered",
-        crate::model::RootCondition::Hinged => "hinged",
+        crate::model::RootCondition::Cantilevered => "cantilevered".to_string(),
+        crate::model::RootCondition::Hinged { flap, lag } => {
+            let hinge = |name: &str, h: crate::model::Hinge| {
+                if h == crate::model::Hinge::default() {
+                    String::new()
+                } else {
+                    format!(", {name} hinge {:.6e} N·m/rad, {:.6e} N·m·s/rad", h.stiffness, h.damping)
+                }
+            };
+            format!("hinged{}{}", hinge("flap", flap), hinge("lag", lag))
+        }
     };
     println!("{}: valid", blade.name);
     println!(

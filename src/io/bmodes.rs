@@ -146,7 +146,8 @@ pub fn parse_deck(
     let (ln_hc, hub_conn) = v.int("hub_conn")?;
     let root = match hub_conn {
         1 => RootCondition::Cantilevered,
-        4 => RootCondition::Hinged,
+        // BModes has no hinge springs or dampers
+        4 => RootCondition::FREE_HINGES,
         2 | 3 => {
             return Err(err(
                 Some(ln_hc),

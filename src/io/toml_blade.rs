@@ -2,7 +2,9 @@
 //! ends in `_deg`. Unknown keys are errors, so a misspelt or wrongly-unitted key is caught.
 
 use super::BladeFileError;
-use crate::model::blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
+use crate::model::blade::{
+    AeroLayout, AeroStation, Blade, Damping, Discretisation, Hinge, PointMass, RootCondition, Rotor, Section, Station,
+};
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
@@ -37,6 +39,46 @@ struct RotorToml {
     #[serde(default)]
     pitch_deg: f64,
     root: RootToml,
+    /// Spring and damper on the flap hinge (root = "hinged" only).
+    #[serde(default)]
+    flap_hinge: Option<Spanned<HingeToml>>,
+    /// Spring and damper on the lag hinge (root = "hinged" only).
+    #[serde(default)]
+    lag_hinge: Option<Spanned<HingeToml>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HingeToml {
+    /// N·m/rad.
+    #[serde(default)]
+    stiffness: f64,
+    /// N·m·s/rad.
+    #[serde(default)]
+    damping: f64,
+}
+
+/// The root condition of `[rotor]`: hinge tables are refused, naming their line, unless the
+/// root is hinged.
+fn root(r: &RotorToml, text: &str, file: &str) -> Result<RootCondition, BladeFileError> {
+    let hinge = |h: &Option<Spanned<HingeToml>>| {
+        h.as_ref().map(|h| Hinge { stiffness: h.get_ref().stiffness, damping: h.get_ref().damping }).unwrap_or_default()
+    };
+    match r.root {
+        RootToml::Hinged => Ok(RootCondition::Hinged { flap: hinge(&r.flap_hinge), lag: hinge(&r.lag_hinge) }),
+        RootToml::Cantilevered => {
+            for (key, h) in [("flap_hinge", &r.flap_hinge), ("lag_hinge", &r.lag_hinge)] {
+                if let Some(h) = h {
+                    return Err(BladeFileError::single(
+                        file,
+                        Some(line_of(text, h.span().start)),
+                        format!("[rotor] {key}: a hinge spring or damper needs root = \"hinged\" (root = \"cantilevered\" has no hinges)"),
+                    ));
+                }
+            }
+            Ok(RootCondition::Cantilevered)
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -239,10 +281,7 @@ pub fn parse(text: &str, file: &str) -> Result<Blade, BladeFileError> {
             precone: f.rotor.precone_deg.to_radians(),
             pitch: f.rotor.pitch_deg.to_radians(),
         },
-        root: match f.rotor.root {
-            RootToml::Cantilevered => RootCondition::Cantilevered,
-            RootToml::Hinged => RootCondition::Hinged,
-        },
+        root: root(&f.rotor, text, file)?,
         discretisation,
         damping: damping(f.damping, file)?,
         chord_reference: f.axis.map(|a| Vector3::from(a.chord_reference)).unwrap_or_else(Vector3::y),

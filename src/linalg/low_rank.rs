@@ -18,6 +18,13 @@ impl LowRank {
         debug_assert_eq!(u.len(), n * c.len());
         LowRank { n, u, c }
     }
+    /// Adds c eᵢ eᵢᵀ: one more column, the unit vector eᵢ, with coefficient c.
+    pub fn push_unit(&mut self, i: usize, c: f64) {
+        let start = self.u.len();
+        self.u.resize(start + self.n, 0.0);
+        self.u[start + i] = 1.0;
+        self.c.push(c);
+    }
     pub fn n(&self) -> usize {
         self.n
     }

@@ -90,14 +90,30 @@ pub struct PointMass {
     pub inertia: Matrix3<f64>,
 }
 
+/// A linear spring and viscous damper on a hinge: moment −K θ − C θ̇ about its axis.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Hinge {
+    /// Spring stiffness K (N·m/rad).
+    pub stiffness: f64,
+    /// Viscous damping coefficient C (N·m·s/rad).
+    pub damping: f64,
+}
+
 /// How the blade is held at the root.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RootCondition {
     /// Hingeless: all six root DOFs fixed.
     Cantilevered,
     /// Articulated: flap and lag hinges at the root (root translations and pitch fixed, the
-    /// rotations about the root-frame y and z axes free).
-    Hinged,
+    /// rotations about the root-frame y (flap) and z (lag) axes free), each with its own
+    /// spring and damper (zero: a free hinge).
+    Hinged { flap: Hinge, lag: Hinge },
+}
+
+impl RootCondition {
+    /// Coincident root hinges with neither spring nor damper.
+    pub const FREE_HINGES: RootCondition =
+        RootCondition::Hinged { flap: Hinge { stiffness: 0.0, damping: 0.0 }, lag: Hinge { stiffness: 0.0, damping: 0.0 } };
 }
 
 /// Rotor data the blade sits in.

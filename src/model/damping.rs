@@ -14,6 +14,7 @@
 //! (and its smaller basis).
 
 use super::blade::Damping as DampingModel;
+use super::dofs::KD;
 use super::invariants::DampingTerm;
 use crate::linalg::eigen::undamped_basis;
 use crate::linalg::{Band, LowRank};
@@ -34,6 +35,23 @@ pub fn damping(model: &DampingModel, k_s: &Band, mass: &Band) -> DampingTerm<Ban
             Ok(d) => DampingTerm::LowRank(d),
             Err(e) => DampingTerm::Unavailable(format!("modal damping: the non-rotating modes could not be found: {e}")),
         },
+    }
+}
+
+/// Adds c at (i, i) of the damping of `n` free DOFs (a discrete damper on one DOF, e.g. a
+/// hinge's): no damping becomes the band matrix c eᵢ eᵢᵀ; a matrix takes it on its diagonal;
+/// the modal damping's U diag(c) Uᵀ takes eᵢ as one more column; an unavailable damping
+/// stays unavailable.
+pub fn add_diagonal(d: &mut DampingTerm<Band>, n: usize, i: usize, c: f64) {
+    match d {
+        DampingTerm::None => {
+            let mut b = Band::zeros(n, KD);
+            b.add(i, i, c);
+            *d = DampingTerm::Matrix(b);
+        }
+        DampingTerm::Matrix(b) => b.add(i, i, c),
+        DampingTerm::LowRank(l) => l.push_unit(i, c),
+        DampingTerm::Unavailable(_) => {}
     }
 }
 

@@ -21,7 +21,7 @@ pub fn number(nodes: usize, root: RootCondition) -> (Vec<Option<usize>>, usize) 
         let fixed = node == 0
             && match root {
                 RootCondition::Cantilevered => true,
-                RootCondition::Hinged => k < 4,
+                RootCondition::Hinged { .. } => k < 4,
             };
         if !fixed {
             *d = Some(n);

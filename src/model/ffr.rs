@@ -131,8 +131,25 @@ impl FfrModel {
             model.inv.k_geo = model.geometric_of_fields(&basis, &unit);
             model.inv.k_load = model.aero.load_stiffness(&model.assembly(), &unit);
         }
+        // the damping model of the beam's own K_s, then the hinges' discrete springs and dampers
         model.inv.damping = super::damping::damping(&blade.damping, &model.inv.k_s, &model.inv.mass);
+        model.add_hinges();
         model
+    }
+
+    /// The root hinges' springs on K_s and dampers on the damping term, at the free DOFs of
+    /// the root rotations about y (flap) and z (lag). Zero springs and dampers change nothing.
+    fn add_hinges(&mut self) {
+        let RootCondition::Hinged { flap, lag } = self.root else { return };
+        for (k, h) in [(4, flap), (5, lag)] {
+            let Some(i) = self.dof[k] else { continue };
+            if h.stiffness != 0.0 {
+                self.inv.k_s.add(i, i, h.stiffness);
+            }
+            if h.damping != 0.0 {
+                super::damping::add_diagonal(&mut self.inv.damping, self.n, i, h.damping);
+            }
+        }
     }
 
     /// Mass samples: 4 Gauss points per element and the concentrated masses.

@@ -25,7 +25,7 @@ pub mod resultants;
 pub mod section;
 pub mod validate;
 
-pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, PointMass, RootCondition, Rotor, Section, Station};
+pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, Hinge, PointMass, RootCondition, Rotor, Section, Station};
 pub use ffr::{FfrModel, ModelOptions};
 pub use geometric::GeometricStiffness;
 pub use hub::HubMotion;

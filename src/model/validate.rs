@@ -170,6 +170,15 @@ impl Blade {
         if !(r.pitch.is_finite() && r.pitch.abs() <= std::f64::consts::FRAC_PI_2) {
             bad(None, "rotor.pitch", format!("must be finite and within ±90°, got {}°", r.pitch.to_degrees()));
         }
+        if let RootCondition::Hinged { flap, lag } = self.root {
+            for (name, h) in [("flap_hinge", flap), ("lag_hinge", lag)] {
+                for (key, x, unit) in [("stiffness", h.stiffness, "N·m/rad"), ("damping", h.damping, "N·m·s/rad")] {
+                    if !(x.is_finite() && x >= 0.0) {
+                        bad(None, &format!("rotor.{name}.{key}"), format!("must be non-negative and finite ({unit}), got {x}"));
+                    }
+                }
+            }
+        }
         match &self.discretisation {
             Discretisation::Uniform(n) => {
                 if *n == 0 || *n > MAX_ELEMENTS {
