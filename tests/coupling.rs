@@ -100,3 +100,97 @@ fn after_a_jump_in_the_root_angular_acceleration_the_moment_opposes_it_from_the_
         last = mz;
     }
 }
+
+/// A uniform cantilever whose five lowest modes are its flap bending modes (lag, torsion and
+/// axial far above): L = 5 m, m = 7 kg/m.
+fn flap_blade(elements: usize) -> Blade {
+    let u = Uniform { length: 5.0, mass: 7.0, ei_flap: 2e4, ei_lag: 1e8, gj: 1e4, ea: 1e8, m_xixi: 1e-3, m_etaeta: 1e-3, elements };
+    uniform_blade(&u)
+}
+
+/// Mode i (1-based) of a uniform clamped-free Euler–Bernoulli beam: β_i L and
+/// φ(ξ) = cosh βξ − cos βξ − σ (sinh βξ − sin βξ), ξ = x / L (∫₀¹ φ² dξ = 1).
+fn cantilever_mode(i: usize) -> (f64, impl Fn(f64) -> f64) {
+    // roots of cos βL cosh βL = −1 by Newton from the asymptote (2i − 1)π/2
+    let mut b = if i == 1 { 1.875 } else { (2 * i - 1) as f64 * PI / 2.0 };
+    for _ in 0..50 {
+        let f = b.cos() * b.cosh() + 1.0;
+        let df = -b.sin() * b.cosh() + b.cos() * b.sinh();
+        b -= f / df;
+    }
+    let sigma = (b.sinh() - b.sin()) / (b.cosh() + b.cos());
+    (b, move |x: f64| (b * x).cosh() - (b * x).cos() - sigma * ((b * x).sinh() - (b * x).sin()))
+}
+
+/// ∫₀¹ g dξ by composite Simpson on 2000 panels.
+fn integrate(g: impl Fn(f64) -> f64) -> f64 {
+    let n = 2000;
+    let h = 1.0 / n as f64;
+    (0..=n)
+        .map(|k| {
+            g(k as f64 * h)
+                * if k == 0 || k == n {
+                    1.0
+                } else if k % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                }
+        })
+        .sum::<f64>()
+        * h
+        / 3.0
+}
+
+#[test]
+fn the_modal_interface_mass_is_the_rigid_mass_less_the_kept_modes_effective_masses() {
+    // M_I = M_RR − Σ_i L_i L_iᵀ over the kept modes: flap translation m L (1 − Σ (2σ_i/β_iL)²),
+    // flap rotation about the root m L³/3 − Σ (m L² ∫ξφ_i)² / (m L) (closed-form mode shapes)
+    let (l, m) = (5.0, 7.0);
+    let blade = flap_blade(16);
+    for modes in [1usize, 2, 4] {
+        let form = Form::Modal { modes, reference_speed: 0.0 };
+        let mut sim = Simulator::new(&blade, options(form, 1e-3)).unwrap();
+        let ns = sim.model.aero.station_count();
+        sim.initialize(0.0, &Inputs::new(ns, HubMotion::default())).unwrap();
+        let mi = sim.interface_mass();
+        let (mut kept_t, mut kept_r) = (0.0, 0.0);
+        for i in 1..=modes {
+            let (_, phi) = cantilever_mode(i);
+            let (a, b) = (integrate(&phi), integrate(|x| x * phi(x)));
+            kept_t += m * l * a * a;
+            kept_r += m * l * l * l * b * b;
+        }
+        let (want_t, want_r) = (m * l - kept_t, m * l.powi(3) / 3.0 - kept_r);
+        eprintln!("{modes} modes: M_I zz {:.5} (closed form {want_t:.5}), θyθy {:.5} ({want_r:.5})", mi[2][2], mi[4][4]);
+        assert!(rel(mi[2][2], want_t) < 2e-3, "{modes} modes: flap translation {} against {want_t}", mi[2][2]);
+        assert!(rel(mi[4][4], want_r) < 5e-3, "{modes} modes: flap rotation {} against {want_r}", mi[4][4]);
+        // lag, axial and torsion modes are not kept: their rigid masses stay whole
+        assert!(rel(mi[0][0], m * l) < 1e-9 && rel(mi[1][1], m * l) < 1e-9, "{:?}", mi);
+        assert!(rel(mi[5][5], m * l.powi(3) / 3.0 + 1e-3 * l) < 1e-6, "lag rotation {}", mi[5][5]);
+    }
+}
+
+#[test]
+fn the_nodal_interface_mass_is_symmetric_positive_and_vanishes_with_refinement() {
+    // a clamped continuum has no instantaneous inertia at its root: the FE model's tends to zero
+    // as the elements shrink (the root element's share), symmetric with the complemented S
+    let mut last = f64::INFINITY;
+    for elements in [8usize, 16, 32] {
+        let mut sim = Simulator::new(&flap_blade(elements), options(Form::Nodal, 1e-3)).unwrap();
+        let ns = sim.model.aero.station_count();
+        sim.initialize(0.0, &Inputs::new(ns, HubMotion::default())).unwrap();
+        let mi = sim.interface_mass();
+        let scale = mi.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+        for r in 0..6 {
+            for c in 0..6 {
+                assert!((mi[r][c] - mi[c][r]).abs() < 1e-9 * scale.max(1.0), "M_I[{r}][{c}] {} vs {}", mi[r][c], mi[c][r]);
+            }
+            assert!(mi[r][r] > 0.0, "{elements} elements: diagonal {r} = {}", mi[r][r]);
+        }
+        eprintln!("{elements} elements: M_I zz {:.4} kg of {} kg", mi[2][2], 35.0);
+        assert!(mi[2][2] < 0.6 * last, "{elements} elements: {} not below {last}", mi[2][2]);
+        last = mi[2][2];
+    }
+    assert!(last < 0.02 * 35.0);
+}

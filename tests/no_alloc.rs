@@ -1,5 +1,5 @@
 //! fmi2DoStep allocates nothing (also with interpolated inputs), nor do fmi2SetReal,
-//! fmi2SetRealInputDerivatives and fmi2GetReal: a counting global allocator around the
+//! fmi2SetRealInputDerivatives, fmi2GetReal (the interface outputs too) and fmi2GetDirectionalDerivative: a counting global allocator around the
 //! whole test binary.
 #![cfg(target_arch = "x86_64")]
 
@@ -40,7 +40,14 @@ fn steps(modal: bool) -> usize {
         let mut t = 0.0;
         let vr_w = VR_HUB_OMEGA + 2;
         let vr_f: Vec<u32> = (0..10).map(|i| STATION_BASE + STATION_STRIDE * i + OFF_AERO_FORCE + 2).collect();
-        let outs: Vec<u32> = (0..3).map(|k| VR_ROOT_FORCE + k).chain((0..3).map(|k| VR_TIP_DISP + k)).collect();
+        let outs: Vec<u32> = (0..3)
+            .map(|k| VR_ROOT_FORCE + k)
+            .chain((0..3).map(|k| VR_TIP_DISP + k))
+            .chain((0..9).map(|k| VR_ROOT_MASS_RR + k))
+            .chain((0..3).map(|k| VR_SHAFT_MOMENT_FREE + k))
+            .collect();
+        let mut dz = vec![0.0; outs.len()];
+        let vr_wd = VR_HUB_OMEGA_DOT + 2;
         let mut vals = vec![0.0; outs.len()];
         let mut l = [0.0; 10];
         // warm up: the first steps factorise and size everything
@@ -67,6 +74,12 @@ fn steps(modal: bool) -> usize {
             let h = if k % 3 == 0 { 2.5e-3 } else { 1e-3 };
             assert_eq!(fmi2DoStep(c, t, h, 0), fmi2OK);
             fmi2GetReal(c, outs.as_ptr(), outs.len(), vals.as_mut_ptr());
+            // an input set at the communication point (direct feedthrough) and the derivatives
+            // of a loop-solving master
+            let wd = 1e-3 * k as f64;
+            fmi2SetReal(c, &vr_wd, 1, &wd);
+            fmi2GetReal(c, outs.as_ptr(), outs.len(), vals.as_mut_ptr());
+            assert_eq!(fmi2GetDirectionalDerivative(c, outs.as_ptr(), outs.len(), &vr_wd, 1, &1.0, dz.as_mut_ptr()), fmi2OK);
             t += h;
         }
         let after = ALLOCS.load(Ordering::SeqCst);
