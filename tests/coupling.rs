@@ -172,25 +172,40 @@ fn the_modal_interface_mass_is_the_rigid_mass_less_the_kept_modes_effective_mass
 }
 
 #[test]
-fn the_nodal_interface_mass_is_symmetric_positive_and_vanishes_with_refinement() {
-    // a clamped continuum has no instantaneous inertia at its root: the FE model's tends to zero
-    // as the elements shrink (the root element's share), symmetric with the complemented S
-    let mut last = f64::INFINITY;
+fn the_nodal_interface_mass_converges_to_the_rigid_mass_less_the_resolved_modes_effective_masses() {
+    // at the resolution of the internal step the outputs answer an input change through the
+    // modes below 0.3 / h_max (300 rad/s at 1 ms: flap 1–4 at 7.5, 47, 132, 259 rad/s; flap 5 at
+    // 427, lag 1 at 531 and the rest above), the others carried rigidly: the nodal model's
+    // interface mass converges under refinement to m L (1 − Σ_{i≤4} (2σ_i/β_iL)²) in flap
+    // translation, to the whole rigid mass where no mode is resolved; symmetric and positive
+    let (l, m) = (5.0, 7.0);
+    let (mut kept_t, mut kept_r) = (0.0, 0.0);
+    for i in 1..=4 {
+        let (_, phi) = cantilever_mode(i);
+        let (a, b) = (integrate(&phi), integrate(|x| x * phi(x)));
+        kept_t += m * l * a * a;
+        kept_r += m * l.powi(3) * b * b;
+    }
+    let (want_t, want_r) = (m * l - kept_t, m * l.powi(3) / 3.0 - kept_r);
+    let mut errors = vec![];
     for elements in [8usize, 16, 32] {
         let mut sim = Simulator::new(&flap_blade(elements), options(Form::Nodal, 1e-3)).unwrap();
+        assert_eq!(sim.soft_modes(), 4, "{elements} elements: the modes below 300 rad/s are flap 1–4");
         let ns = sim.model.aero.station_count();
         sim.initialize(0.0, &Inputs::new(ns, HubMotion::default())).unwrap();
         let mi = sim.interface_mass();
         let scale = mi.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
         for r in 0..6 {
             for c in 0..6 {
-                assert!((mi[r][c] - mi[c][r]).abs() < 1e-9 * scale.max(1.0), "M_I[{r}][{c}] {} vs {}", mi[r][c], mi[c][r]);
+                assert!((mi[r][c] - mi[c][r]).abs() < 1e-9 * scale, "M_I[{r}][{c}] {} vs {}", mi[r][c], mi[c][r]);
             }
             assert!(mi[r][r] > 0.0, "{elements} elements: diagonal {r} = {}", mi[r][r]);
         }
-        eprintln!("{elements} elements: M_I zz {:.4} kg of {} kg", mi[2][2], 35.0);
-        assert!(mi[2][2] < 0.6 * last, "{elements} elements: {} not below {last}", mi[2][2]);
-        last = mi[2][2];
+        eprintln!("{elements} elements: M_I zz {:.5} (closed form {want_t:.5}), θyθy {:.5} ({want_r:.5})", mi[2][2], mi[4][4]);
+        assert!(rel(mi[0][0], m * l) < 1e-9 && rel(mi[1][1], m * l) < 1e-9, "{mi:?}");
+        assert!(rel(mi[5][5], m * l.powi(3) / 3.0 + 1e-3 * l) < 1e-6, "lag rotation {}", mi[5][5]);
+        errors.push(rel(mi[2][2], want_t));
+        assert!(rel(mi[4][4], want_r) < 2e-2, "{elements} elements: flap rotation {} against {want_r}", mi[4][4]);
     }
-    assert!(last < 0.02 * 35.0);
+    assert!(errors[2] < 2e-3 && errors[2] <= errors[0], "flap translation against the closed form: {errors:?}");
 }

@@ -9,6 +9,7 @@
 //! serialising a state touch nothing else. K, C and the steady load come from the one
 //! evaluation of the invariants ([`Invariants`]); the integrator only holds their values.
 
+use super::soft::SoftModes;
 use crate::linalg::{tilde, Factor, Matrix, SingularPivot};
 use crate::model::hub::N_FIELD_BASIS;
 use crate::model::invariants::Invariants;
@@ -66,6 +67,9 @@ struct Scratch {
 struct OutputScratch {
     a: Vec<f64>,
     t: Vec<f64>,
+    /// r = f − C v − K x at the end of the last step, and M⁻¹ r.
+    r_end: Vec<f64>,
+    a_end: Vec<f64>,
 }
 
 /// The integrator over one storage type: the current K, C and loads, the factorisations,
@@ -109,7 +113,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             state: Coordinates::zeros(m),
             saved: Coordinates::zeros(m),
             scratch: Scratch { r: vec![0.0; m], t1: vec![0.0; m], t2: vec![0.0; m] },
-            out: OutputScratch { a: vec![0.0; m], t: vec![0.0; m] },
+            out: OutputScratch { a: vec![0.0; m], t: vec![0.0; m], r_end: vec![0.0; m], a_end: vec![0.0; m] },
         })
     }
 
@@ -171,18 +175,39 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.mass_lu.solve_in_place(&mut st.a);
     }
 
-    /// The acceleration consistent with the state under the current K, C and f,
-    /// M⁻¹ (f − C v − K x), for the outputs (the state's own `a` is the generalised-α
-    /// algorithmic acceleration, which lags the communication point by (α_f − α_m) h and
-    /// overshoots a jump of the load by 1/(1 − α_m); docs/theory.md §9). No allocation.
-    pub fn output_acceleration(&mut self) -> &[f64] {
-        let (st, sc, o) = (&self.state, &mut self.scratch, &mut self.out);
-        self.k.mul_vec(&st.x, &mut sc.t1);
-        self.c.mul_vec(&st.v, &mut sc.t2);
-        for i in 0..self.m {
-            o.a[i] = self.f[i] - sc.t1[i] - sc.t2[i];
+    /// r = f − C v − K x under the current K, C and f, into `r` (no allocation).
+    fn residual(k: &M, c: &M, f: &[f64], st: &Coordinates, sc: &mut Scratch, r: &mut [f64]) {
+        k.mul_vec(&st.x, &mut sc.t1);
+        c.mul_vec(&st.v, &mut sc.t2);
+        for i in 0..r.len() {
+            r[i] = f[i] - sc.t1[i] - sc.t2[i];
         }
-        self.mass_lu.solve_in_place(&mut o.a);
+    }
+
+    /// Keeps the residual r of the current K, C and f (those of the inputs the state now
+    /// stands at: the end of a step) and the acceleration consistent with it, M⁻¹ r.
+    pub fn mark_end(&mut self) {
+        let o = &mut self.out;
+        Self::residual(&self.k, &self.c, &self.f, &self.state, &mut self.scratch, &mut o.r_end);
+        o.a_end.copy_from_slice(&o.r_end);
+        self.mass_lu.solve_in_place(&mut o.a_end);
+    }
+
+    /// The acceleration of the outputs (docs/theory.md §9). At the inputs of the step's end
+    /// (`at_end`) the consistent one, M⁻¹ (f − C v − K x), kept by [`Self::mark_end`] (the
+    /// state's own `a` is the generalised-α algorithmic acceleration, which lags the
+    /// communication point by (α_f − α_m) h and overshoots a jump of the load by 1/(1 − α_m)).
+    /// At other inputs (set since, K, C and f assembled for them) the change of the residual
+    /// answered by the soft modes only: M⁻¹ r_end + Φ_s Φ_sᵀ (r − r_end) ([`SoftModes`]).
+    /// No allocation.
+    pub fn output_acceleration(&mut self, soft: &mut SoftModes, at_end: bool) -> &[f64] {
+        let o = &mut self.out;
+        o.a.copy_from_slice(&o.a_end);
+        if !at_end {
+            Self::residual(&self.k, &self.c, &self.f, &self.state, &mut self.scratch, &mut o.t);
+            o.t.iter_mut().zip(&o.r_end).for_each(|(t, r)| *t -= r);
+            soft.add_projection(&o.t, &mut o.a);
+        }
         &self.out.a
     }
 
@@ -191,14 +216,16 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         &self.out.a
     }
 
-    /// The change of the consistent acceleration at the current state for a change of the
+    /// The change of the outputs' acceleration at the current state for a change of the
     /// motion's field coefficients `dc`, of the angular velocity `dw` and of the packed station
     /// loads `dl` (load columns `columns`, as [`Self::set_loads`]):
     /// da = M⁻¹ (Σ dc_b (Q_b − K'_b x) − G(dω) v + Σ dl_i (b_i − K_load,i x)), K'_b = K_geo,b (+ P_ij
     /// for the entries of Ã): exact, the consistent acceleration being affine in (c, ω, l). Into
-    /// `da`; no allocation.
+    /// `da`, answered by the soft modes as [`Self::output_acceleration`]; no allocation.
+    #[allow(clippy::too_many_arguments)]
     pub fn acceleration_tangent(
         &mut self,
+        soft: &mut SoftModes,
         inv: &Invariants<M>,
         columns: &[f64],
         dc: &[f64; N_FIELD_BASIS],
@@ -240,7 +267,9 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
                 sub(kl, &st.x, l, da);
             }
         }
-        self.mass_lu.solve_in_place(da);
+        o.t.copy_from_slice(da);
+        da.iter_mut().for_each(|x| *x = 0.0);
+        soft.add_projection(&o.t, da);
     }
 
     /// One step of length h (S factorised for h).

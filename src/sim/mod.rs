@@ -14,6 +14,7 @@ pub mod rotor;
 pub mod scenario;
 pub mod signals;
 pub mod simulator;
+pub mod soft;
 
 pub use options::{DynamicsError, DynamicsOptions, Form, InitialState};
 pub use signals::{Inputs, Outputs};

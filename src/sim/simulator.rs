@@ -17,6 +17,7 @@ use super::options::{DynamicsError, DynamicsOptions, Form, InitialState};
 use super::outputs::OutputMap;
 use super::reduction::Reduction;
 use super::signals::{Inputs, Outputs};
+use super::soft::SoftModes;
 use crate::linalg::{Band, BandLu, Dense, DenseLu};
 use crate::model::invariants::DampingTerm;
 use crate::model::{steady_rotation, Blade, FfrModel, HubMotion};
@@ -78,6 +79,14 @@ pub struct Simulator {
     dl: Vec<f64>,
     /// Station loads all zero (of this blade's station count).
     zero_loads: Inputs,
+    /// The modes the step resolves, through which the outputs answer an input changed since
+    /// the step ([`super::soft`]).
+    soft: SoftModes,
+    /// The inputs at the end of the last step (or of the initialisation, or when a state was
+    /// set), for which the integrator kept its residual ([`Core::mark_end`]); `end_valid`
+    /// false: to be taken from the current inputs.
+    end_inputs: Inputs,
+    end_valid: bool,
 }
 
 impl Simulator {
@@ -95,19 +104,24 @@ impl Simulator {
         let n = model.n;
         let ns = model.aero.station_count();
         let nodal_map = OutputMap::new(&model);
-        let (backend, out_map) = match options.form {
+        // the modes the internal step resolves: ω h_max < 1
+        let cutoff = 0.3 / options.h_max;
+        let (backend, out_map, soft) = match options.form {
             Form::Nodal => {
                 if matches!(model.inv.damping, DampingTerm::LowRank(_)) {
                     return Err(DynamicsError::ModalDampingNodal);
                 }
-                (Backend::Nodal(Core::new(&model.inv, n)?), nodal_map)
+                let soft = SoftModes::nodal(&model, &steady_rotation(&blade.rotor, blade.rotor.nominal_speed), cutoff)?;
+                (Backend::Nodal(Core::new(&model.inv, n)?), nodal_map, soft)
             }
             Form::Modal { modes, reference_speed } => {
-                let reduced = Reduction::new(&model, &steady_rotation(&blade.rotor, reference_speed), modes)?;
+                let reference = steady_rotation(&blade.rotor, reference_speed);
+                let reduced = Reduction::new(&model, &reference, modes)?;
                 let b = reduced.project_columns(model.aero.matrix(), n);
                 let core = Core::new(&reduced.inv, reduced.modes)?;
                 let out_map = nodal_map.projected(&reduced.phi, reduced.modes);
-                (Backend::Modal { core, reduced, b }, out_map)
+                let soft = SoftModes::dense(&reduced.inv, &reference, cutoff)?;
+                (Backend::Modal { core, reduced, b }, out_map, soft)
             }
         };
         let m_coords = match &backend {
@@ -127,6 +141,9 @@ impl Simulator {
             tangent: vec![0.0; m_coords],
             dl: vec![0.0; 6 * ns],
             zero_loads: Inputs::new(ns, HubMotion::default()),
+            soft,
+            end_inputs: Inputs::new(ns, HubMotion::default()),
+            end_valid: false,
             model,
             options,
         })
@@ -187,6 +204,7 @@ impl Simulator {
             core.consistent_acceleration();
         });
         self.inputs = inputs.clone();
+        self.end_valid = false;
         Ok(())
     }
 
@@ -242,6 +260,7 @@ impl Simulator {
                 self.time += dt;
                 self.inputs.copy_from(&buf);
                 self.varying = buf;
+                self.mark_end();
                 Ok(())
             }
             Err(e) => {
@@ -286,6 +305,7 @@ impl Simulator {
         s.v.copy_from_slice(v);
         s.a.copy_from_slice(a);
         self.time = time;
+        self.end_valid = false;
         Ok(())
     }
 
@@ -331,15 +351,39 @@ impl Simulator {
     /// date with the inputs first (nothing to do when they are those of the last internal
     /// step). No allocation.
     pub fn outputs(&mut self, out: &mut Outputs) {
-        let inputs = std::mem::replace(&mut self.inputs, Inputs::new(0, HubMotion::default()));
-        self.assemble(&inputs);
-        self.inputs = inputs;
-        let (map, u) = (&self.out_map, &self.inputs);
+        if !self.end_valid {
+            self.mark_end();
+        }
+        let at_end = self.inputs == self.end_inputs;
+        self.assemble_held();
+        let (map, u, soft) = (&self.out_map, &self.inputs, &mut self.soft);
         with_form!(self, core, _inv, _b => {
-            core.output_acceleration();
+            core.output_acceleration(soft, at_end);
             let (x, v, a) = (&core.state.x, &core.state.v, core.consistent());
             map.evaluate(&u.motion, u, x, v, a, out);
         });
+    }
+
+    /// K, C and f of the held inputs.
+    fn assemble_held(&mut self) {
+        let inputs = std::mem::replace(&mut self.inputs, Inputs::new(0, HubMotion::default()));
+        self.assemble(&inputs);
+        self.inputs = inputs;
+    }
+
+    /// The held inputs are those the state stands at: the integrator keeps its residual for
+    /// the outputs' answer to inputs set later.
+    fn mark_end(&mut self) {
+        self.assemble_held();
+        with_form!(self, core, _inv, _b => core.mark_end());
+        self.end_inputs.copy_from(&self.inputs);
+        self.end_valid = true;
+    }
+
+    /// Number of modes through which the outputs answer an input changed since the step
+    /// (those below 1 / h_max, [`super::soft`]).
+    pub fn soft_modes(&self) -> usize {
+        self.soft.count()
     }
 
     /// The change of the root force and moment (root frame, about the root origin) at the
@@ -353,9 +397,9 @@ impl Simulator {
         for (d, l) in self.dl.iter_mut().zip(dloads.packed_loads()) {
             *d = l;
         }
-        let (map, dl) = (&self.out_map, &self.dl);
+        let (map, dl, soft) = (&self.out_map, &self.dl, &mut self.soft);
         let r = with_form!(self, core, inv, b => {
-            core.acceleration_tangent(inv, b, &dc, &dmotion.omega, dl, &mut da);
+            core.acceleration_tangent(soft, inv, b, &dc, &dmotion.omega, dl, &mut da);
             map.root_loads(&dc, &dmotion.omega, dloads, &core.state.x, &core.state.v, &da)
         });
         self.tangent = da;
