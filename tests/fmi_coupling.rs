@@ -164,7 +164,7 @@ fn directional_derivatives_equal_central_differences_of_every_declared_pair() {
         let f = moving(hub_frame, aero_frame);
         let y = read_all(&f, &outputs);
         let ymax = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-        let (mut checked, mut worst, mut worst_pair) = (0, 0.0f64, String::new());
+        let (mut checked, mut worst, mut worst_angle) = (0, (0.0f64, String::new()), (0.0f64, String::new()));
         for &vr in &inputs {
             let mut dz = vec![f64::NAN; outputs.len()];
             let st = unsafe { fmi2GetDirectionalDerivative(f.c, outputs.as_ptr(), outputs.len(), &vr, 1, &1.0, dz.as_mut_ptr()) };
@@ -172,10 +172,10 @@ fn directional_derivatives_equal_central_differences_of_every_declared_pair() {
             let x = f.get_real(vr);
             // the outputs are polynomials of degree 2 in each rate, acceleration, load and in
             // gravity (docs/theory.md §9), so a wide step differences them exactly and keeps
-            // the rounding small; the two angles get a narrow one, Richardson-extrapolated
-            // (error O(d⁴))
+            // the rounding small; the two angles get narrow ones, Richardson-extrapolated
+            // (error O(d⁶))
             let angle = vr == VR_ROTOR_AZIMUTH || vr == VR_ROTOR_PITCH;
-            let d = if angle { 5e-3 } else { x.abs().max(1.0) };
+            let d = if angle { 2e-2 } else { x.abs().max(1.0) };
             let mut central = |d: f64| {
                 f.set_real(vr, x + d);
                 let up = read_all(&f, &outputs);
@@ -185,12 +185,13 @@ fn directional_derivatives_equal_central_differences_of_every_declared_pair() {
                 up.iter().zip(&down).map(|(u, w)| (u - w) / (2.0 * d)).collect::<Vec<f64>>()
             };
             let diff: Vec<f64> = if angle {
-                let (a, b) = (central(d), central(d / 2.0));
-                a.iter().zip(&b).map(|(a, b)| (4.0 * b - a) / 3.0).collect()
+                // two Richardson levels: error O(d⁶)
+                let (a, b, c) = (central(d), central(d / 2.0), central(d / 4.0));
+                (0..a.len()).map(|k| (16.0 * (4.0 * c[k] - b[k]) / 3.0 - (4.0 * b[k] - a[k]) / 3.0) / 15.0).collect()
             } else {
                 central(d)
             };
-            let d = if angle { d / 2.0 } else { d };
+            let d = if angle { d / 4.0 } else { d };
             for (k, o) in outputs.iter().enumerate() {
                 let fd = diff[k];
                 let name = || {
@@ -213,16 +214,23 @@ fn directional_derivatives_equal_central_differences_of_every_declared_pair() {
                 let err = (dz[k] - fd).abs();
                 assert!(err <= 1e-6 * fd.abs().max(dz[k].abs()) + floor, "{}: {} against the central difference {fd}", name(), dz[k]);
                 if fd.abs() > 1e5 * floor {
-                    if err / fd.abs() > worst {
-                        worst_pair = name();
+                    let w = if angle { &mut worst_angle } else { &mut worst };
+                    if err / fd.abs() > w.0 {
+                        *w = (err / fd.abs(), name());
                     }
-                    worst = worst.max(err / fd.abs());
                     checked += 1;
                 }
             }
         }
-        eprintln!("hub.frame {hub_frame}, aero.frame {aero_frame}: {checked} pairs 1e5 × above the rounding floor, worst relative difference {worst:.2e} ({worst_pair})");
+        eprintln!(
+            "{checked} pairs 1e5 × above the rounding floor, worst relative difference {:.2e} ({}); on an angle {:.2e} ({})",
+            worst.0, worst.1, worst_angle.0, worst_angle.1
+        );
         assert!(checked > 150, "only {checked} pairs well above the rounding floor compared");
-        assert!(worst < 1e-6, "pairs well above the rounding floor differ by {worst:.2e}");
+        assert!(worst.0 < 1e-6, "pairs well above the rounding floor differ by {:.2e}: {}", worst.0, worst.1);
+        // the difference quotient on an angle carries the loads' rounding (1e-11 of them)
+        // through three narrow steps: good to a few 1e-6 (measured: the quotients at d = 2.5, 5,
+        // 10 mrad converge as d², their extrapolations agree to 2e-6)
+        assert!(worst_angle.0 < 5e-6, "angle pairs differ by {:.2e}: {}", worst_angle.0, worst_angle.1);
     }
 }

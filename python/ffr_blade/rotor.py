@@ -278,6 +278,7 @@ class Rotor:
         dofs = 3 if moves else 1
         saved = [s.getFMUstate() for s in slaves]
         taken = 0
+        scale = [1.0]
 
         def residual(a_end):
             nonlocal taken
@@ -294,9 +295,12 @@ class Rotor:
                 blade_inputs(s, b, t + h, ps, sp, a_end)
             f_h, m = self._hub_loads(slaves, ps, v_load)
             r = np.zeros(dofs)
-            r[0] = hub.inertia * a_end[0] - hub.applied_torque(t + h, sp) - m[2]
+            q = hub.applied_torque(t + h, sp)
+            r[0] = hub.inertia * a_end[0] - q - m[2]
+            scale[0] = 1.0 + abs(q) + abs(m[2]) + hub.inertia * abs(a_end[0])
             if moves:
                 r[1:] = hub.mass * a_end[1:] + hub.damping * vv + hub.stiffness * xx - f_h[:2]
+                scale[0] += np.max(np.abs(f_h[:2])) + hub.mass * np.max(np.abs(a_end[1:]))
             return r
 
         try:
@@ -316,8 +320,7 @@ class Rotor:
                 da[:dofs] = np.linalg.solve(jac, -r)
                 a = a + da
                 r_new = residual(a)
-                scale = 1.0 + hub.inertia * abs(a[0]) + (hub.mass * np.max(np.abs(a[1:])) if moves else 0.0)
-                if np.max(np.abs(r_new)) <= 1e-9 * scale:
+                if np.max(np.abs(r_new)) <= 1e-10 * scale[0] or np.max(np.abs(da)) <= 1e-12 * (1.0 + np.max(np.abs(a))):
                     return a, taken, jac
                 if np.max(np.abs(r_new)) > 0.1 * np.max(np.abs(r)):
                     jac = None  # converging slowly: a fresh Jacobian

@@ -60,8 +60,25 @@ def test_a_free_shaft_speeds_up_as_the_angular_momentum_says(shaft_fmu, ratio, c
     r, err = free_shaft(shaft_fmu, ratio, coupling)
     assert np.all(np.isfinite(r.speed))
     print(f"J_h/(N I_b) = {ratio}, {coupling}: max |ΔΩ − closed form| / ΔΩ over [0.5, 1] s = {err:.2e}; "
-          f"Newton iterations {r.iterations.max()}")
+          f"iterations {r.iterations.max()}")
     assert err < 5e-3, f"J_h/(N I_b) = {ratio}, {coupling}: {err:.2e} of ΔΩ off the angular-momentum closed form"
     if coupling == "newton":
         # the loop is linear in the accelerations: one Newton step solves it, the second confirms
         assert r.iterations.max() <= 2
+
+
+@pytest.mark.parametrize("ratio", [0.001, 1.0])
+def test_the_iterated_master_holds_below_the_explicit_envelope(shaft_fmu, ratio):
+    # redoing each step from the saved FMU states until the hub equations hold at its end:
+    # stable at any hub inertia (here a tenth of the explicit route's lower end)
+    r, err = free_shaft(shaft_fmu, ratio, "iterated")
+    print(f"J_h/(N I_b) = {ratio}, iterated: {err:.2e} of ΔΩ; steps per step {r.iterations.mean():.2f}")
+    assert err < 5e-3
+    assert r.iterations.mean() < 3.5, "the step's Jacobian is kept while Newton converges"
+
+
+def test_the_rotor_plot(shaft_fmu, tmp_path):
+    r, _ = free_shaft(shaft_fmu, 1.0, "augmented", duration=0.6)
+    out = tmp_path / "rotor.png"
+    r.plot(out)
+    assert out.stat().st_size > 10_000
