@@ -139,8 +139,10 @@ class Rotor:
         self.coupling, self.parameters, self.pitch = coupling, dict(parameters or {}), pitch
         self.extrapolate = True
 
-    def run(self, duration: float) -> RotorResult:
-        """Runs from t = 0 (blades in their steady state at Ω = speed) for `duration` seconds."""
+    def run(self, duration: float, hub_velocity=(0.0, 0.0)) -> RotorResult:
+        """Runs from t = 0 (blades in their steady state at Ω = speed, the hub centre at rest at
+        its springs' origin or moving in-plane at `hub_velocity`, m/s) for `duration` seconds."""
+        self._v0 = np.array(hub_velocity, dtype=float)
         from fmpy import extract, read_model_description
         from fmpy.fmi2 import FMU2Slave
 
@@ -172,7 +174,7 @@ class Rotor:
                     else:
                         s.setInteger([v.valueReference], [int(value)])
                 slaves.append(s)
-            return self._run(slaves, duration, v_in, v_hub_acc, v_load, v_free, v_mass)
+            return self._run(slaves, duration, v_in, v_hub_acc, v_load, v_free, v_mass, self._v0)
         finally:
             for s in slaves:
                 try:
@@ -184,12 +186,12 @@ class Rotor:
 
     # -- one run -----------------------------------------------------------------------------
 
-    def _run(self, slaves, duration, v_in, v_hub_acc, v_load, v_free, v_mass) -> RotorResult:
+    def _run(self, slaves, duration, v_in, v_hub_acc, v_load, v_free, v_mass, v0) -> RotorResult:
         n, h, hub = self.n, self.h, self.hub
         moves = hub.mass is not None
         psi, speed = 0.0, self.speed0
         x = np.zeros(2)
-        v = np.zeros(2)
+        v = v0.copy() if moves else np.zeros(2)
         a = np.zeros(3)  # dΩ/dt, d²x/dt², d²y/dt²
         a_prev = a.copy()
 
@@ -293,11 +295,12 @@ class Rotor:
             vv = v + 0.5 * h * (a_n[1:] + a_end[1:])
             for b, s in enumerate(slaves):
                 blade_inputs(s, b, t + h, ps, sp, a_end)
-            f_h, m = self._hub_loads(slaves, ps, v_load)
+            sizes = [0.0]
+            f_h, m = self._hub_loads(slaves, ps, v_load, sizes)
             r = np.zeros(dofs)
             q = hub.applied_torque(t + h, sp)
             r[0] = hub.inertia * a_end[0] - q - m[2]
-            scale[0] = 1.0 + abs(q) + abs(m[2]) + hub.inertia * abs(a_end[0])
+            scale[0] = 1.0 + abs(q) + sizes[0] + hub.inertia * abs(a_end[0])
             if moves:
                 r[1:] = hub.mass * a_end[1:] + hub.damping * vv + hub.stiffness * xx - f_h[:2]
                 scale[0] += np.max(np.abs(f_h[:2])) + hub.mass * np.max(np.abs(a_end[1:]))
@@ -330,13 +333,17 @@ class Rotor:
             for b, s in enumerate(slaves):
                 s.freeFMUstate(saved[b])
 
-    def _hub_loads(self, slaves, psi, v_load):
+    def _hub_loads(self, slaves, psi, v_load, sizes=None):
+        """Σ_b R_z(ψ_b) [F; M]_b in H; `sizes` (a list) receives Σ_b |F_b| + |M_b| (the
+        scale the sums' rounding is relative to)."""
         F, M = np.zeros(3), np.zeros(3)
         for b, s in enumerate(slaves):
             y = np.array(s.getReal(v_load))
             r = _rot_z(psi + 2.0 * math.pi * b / self.n)
             F += r @ y[:3]
             M += r @ y[3:]
+            if sizes is not None:
+                sizes[0] += np.abs(y).sum()
         return F, M
 
     def _solve(self, slaves, t1, psi, speed, x, v, a_n, guess, x_n, v_n, v_load, v_free, v_mass, v_in, v_hub_acc,

@@ -9,7 +9,7 @@
 //! serialising a state touch nothing else. K, C and the steady load come from the one
 //! evaluation of the invariants ([`Invariants`]); the integrator only holds their values.
 
-use super::soft::SoftModes;
+use super::soft::{Band, SoftModes};
 use crate::linalg::{tilde, Factor, Matrix, SingularPivot};
 use crate::model::hub::N_FIELD_BASIS;
 use crate::model::invariants::Invariants;
@@ -185,17 +185,24 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     }
 
     /// Keeps the residual r of the current K, C and f (those of the inputs the state now
-    /// stands at: the end of a step) and the acceleration consistent with it, M⁻¹ r.
-    pub fn mark_end(&mut self) {
+    /// stands at: the end of a step) and the acceleration of the outputs there: consistent
+    /// with r in the soft modes, the integrator's own in the others,
+    /// a_end = a + Φ_s Φ_sᵀ (r − M a) (all modes soft: M⁻¹ r). A stiff mode (ω h ≫ 1) is
+    /// quasi-static in the integrator (its algorithmic acceleration ~ Δf / (ω h)²) but rings
+    /// at −ρ∞ per step about its equilibrium, which M⁻¹ (f − K x) amplifies by ω²: in the loads
+    /// that ringing is an inertia handed back to a master one step late ([`SoftModes`]).
+    pub fn mark_end(&mut self, inv: &Invariants<M>, soft: &mut SoftModes) {
         let o = &mut self.out;
         Self::residual(&self.k, &self.c, &self.f, &self.state, &mut self.scratch, &mut o.r_end);
-        o.a_end.copy_from_slice(&o.r_end);
-        self.mass_lu.solve_in_place(&mut o.a_end);
+        inv.mass.mul_vec(&self.state.a, &mut o.t);
+        o.t.iter_mut().zip(&o.r_end).for_each(|(t, r)| *t = r - *t);
+        o.a_end.copy_from_slice(&self.state.a);
+        soft.add_projection(Band::End, &o.t, &mut o.a_end);
     }
 
     /// The acceleration of the outputs (docs/theory.md §9). At the inputs of the step's end
-    /// (`at_end`) the consistent one, M⁻¹ (f − C v − K x), kept by [`Self::mark_end`] (the
-    /// state's own `a` is the generalised-α algorithmic acceleration, which lags the
+    /// (`at_end`) the one kept by [`Self::mark_end`]: in the modes the step resolves the
+    /// consistent one, M⁻¹ (f − C v − K x) (the generalised-α algorithmic acceleration lags the
     /// communication point by (α_f − α_m) h and overshoots a jump of the load by 1/(1 − α_m)).
     /// At other inputs (set since, K, C and f assembled for them) the change of the residual
     /// answered by the soft modes only: M⁻¹ r_end + Φ_s Φ_sᵀ (r − r_end) ([`SoftModes`]).
@@ -206,7 +213,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         if !at_end {
             Self::residual(&self.k, &self.c, &self.f, &self.state, &mut self.scratch, &mut o.t);
             o.t.iter_mut().zip(&o.r_end).for_each(|(t, r)| *t -= r);
-            soft.add_projection(&o.t, &mut o.a);
+            soft.add_projection(Band::Feedthrough, &o.t, &mut o.a);
         }
         &self.out.a
     }
@@ -269,7 +276,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         }
         o.t.copy_from_slice(da);
         da.iter_mut().for_each(|x| *x = 0.0);
-        soft.add_projection(&o.t, da);
+        soft.add_projection(Band::Feedthrough, &o.t, da);
     }
 
     /// One step of length h (S factorised for h).

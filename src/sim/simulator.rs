@@ -54,6 +54,12 @@ macro_rules! with_form {
     };
 }
 
+/// ω h_max below which an input set since the step reaches a mode through the outputs, and
+/// below which the outputs at the step's end use a mode's consistent acceleration
+/// ([`super::soft`]).
+pub const FEEDTHROUGH_CUTOFF: f64 = 0.3;
+pub const END_CUTOFF: f64 = 1.0;
+
 /// The blade's time integrator.
 pub struct Simulator {
     /// The model with its aero stations (`model.aero`).
@@ -104,14 +110,15 @@ impl Simulator {
         let n = model.n;
         let ns = model.aero.station_count();
         let nodal_map = OutputMap::new(&model);
-        // the modes the internal step resolves: ω h_max < 1
-        let cutoff = 0.3 / options.h_max;
+        // the modes an input set since the step reaches, and those the outputs at the step's
+        // end see with their consistent acceleration (src/sim/soft.rs)
+        let (feedthrough, end) = (FEEDTHROUGH_CUTOFF / options.h_max, END_CUTOFF / options.h_max);
         let (backend, out_map, soft) = match options.form {
             Form::Nodal => {
                 if matches!(model.inv.damping, DampingTerm::LowRank(_)) {
                     return Err(DynamicsError::ModalDampingNodal);
                 }
-                let soft = SoftModes::nodal(&model, &steady_rotation(&blade.rotor, blade.rotor.nominal_speed), cutoff)?;
+                let soft = SoftModes::nodal(&model, &steady_rotation(&blade.rotor, blade.rotor.nominal_speed), feedthrough, end)?;
                 (Backend::Nodal(Core::new(&model.inv, n)?), nodal_map, soft)
             }
             Form::Modal { modes, reference_speed } => {
@@ -120,7 +127,7 @@ impl Simulator {
                 let b = reduced.project_columns(model.aero.matrix(), n);
                 let core = Core::new(&reduced.inv, reduced.modes)?;
                 let out_map = nodal_map.projected(&reduced.phi, reduced.modes);
-                let soft = SoftModes::dense(&reduced.inv, &reference, cutoff)?;
+                let soft = SoftModes::dense(&reduced.inv, &reference, feedthrough, end)?;
                 (Backend::Modal { core, reduced, b }, out_map, soft)
             }
         };
@@ -375,7 +382,8 @@ impl Simulator {
     /// the outputs' answer to inputs set later.
     fn mark_end(&mut self) {
         self.assemble_held();
-        with_form!(self, core, _inv, _b => core.mark_end());
+        let soft = &mut self.soft;
+        with_form!(self, core, inv, _b => core.mark_end(inv, soft));
         self.end_inputs.copy_from(&self.inputs);
         self.end_valid = true;
     }
@@ -383,7 +391,7 @@ impl Simulator {
     /// Number of modes through which the outputs answer an input changed since the step
     /// (those below 1 / h_max, [`super::soft`]).
     pub fn soft_modes(&self) -> usize {
-        self.soft.count()
+        self.soft.count(super::soft::Band::Feedthrough)
     }
 
     /// The change of the root force and moment (root frame, about the root origin) at the

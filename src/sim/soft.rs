@@ -24,14 +24,28 @@ use crate::model::{FfrModel, HubMotion};
 #[derive(Clone, Debug)]
 pub struct SoftModes {
     m: usize,
+    /// Modes below the cutoff of the step's end, and the first `feedthrough` of them, below
+    /// the feedthrough cutoff.
     count: usize,
+    feedthrough: usize,
     phi: Vec<f64>,
     weights: Vec<f64>,
 }
 
+/// Which soft modes a projection uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Band {
+    /// Those the outputs at the step's end answer consistently (below `end` of [`SoftModes::nodal`]).
+    End,
+    /// Those an input set since the step reaches (below `feedthrough`).
+    Feedthrough,
+}
+
 impl SoftModes {
-    /// The nodal model's modes below `cutoff` (rad/s) at the `reference` motion.
-    pub fn nodal(model: &FfrModel, reference: &HubMotion, cutoff: f64) -> Result<SoftModes, DynamicsError> {
+    /// The nodal model's modes below `end` (rad/s) at the `reference` motion, the first of
+    /// them below `feedthrough` (≤ `end`).
+    pub fn nodal(model: &FfrModel, reference: &HubMotion, feedthrough: f64, end: f64) -> Result<SoftModes, DynamicsError> {
+        let cutoff = end;
         let n = model.n;
         let k = model.stiffness(reference);
         let mut ks = k.clone();
@@ -46,39 +60,47 @@ impl SoftModes {
                 for j in 0..below {
                     phi.extend((0..n).map(|i| basis.phi[(i, j)]));
                 }
-                return Ok(SoftModes { m: n, count: below, phi, weights: vec![0.0; below] });
+                let ft = basis.lam.iter().take_while(|l| **l < feedthrough * feedthrough).count().min(below);
+                return Ok(SoftModes { m: n, count: below, feedthrough: ft, phi, weights: vec![0.0; below] });
             }
             count = (2 * count).min(n);
         }
     }
 
-    /// The modes below `cutoff` of a reduced (dense) form's invariants at `reference`.
-    pub fn dense(inv: &Invariants<Dense>, reference: &HubMotion, cutoff: f64) -> Result<SoftModes, DynamicsError> {
+    /// The same of a reduced (dense) form's invariants.
+    pub fn dense(inv: &Invariants<Dense>, reference: &HubMotion, feedthrough: f64, end: f64) -> Result<SoftModes, DynamicsError> {
+        let cutoff = end;
         let k = inv.stiffness(reference);
         let m = inv.mass.n();
         let ks = faer::Mat::from_fn(m, m, |i, j| 0.5 * (k.get(i, j) + k.get(j, i)));
         let mm = faer::Mat::from_fn(m, m, |i, j| 0.5 * (inv.mass.get(i, j) + inv.mass.get(j, i)));
         let (lam, vecs) = symmetric_eigen(&ks, &mm).map_err(|e| DynamicsError::Modal(e.to_string()))?;
-        let keep: Vec<usize> = (0..m).filter(|j| lam[*j] < cutoff * cutoff).collect();
+        let mut keep: Vec<usize> = (0..m).filter(|j| lam[*j] < cutoff * cutoff).collect();
+        keep.sort_by(|a, b| lam[*a].total_cmp(&lam[*b]));
+        let ft = keep.iter().filter(|j| lam[**j] < feedthrough * feedthrough).count();
         let mut phi = Vec::with_capacity(m * keep.len());
         for j in &keep {
             phi.extend((0..m).map(|i| vecs[(i, *j)]));
         }
-        Ok(SoftModes { m, count: keep.len(), phi, weights: vec![0.0; keep.len()] })
+        Ok(SoftModes { m, count: keep.len(), feedthrough: ft, phi, weights: vec![0.0; keep.len()] })
     }
 
-    /// Number of soft modes.
-    pub fn count(&self) -> usize {
-        self.count
+    /// Number of soft modes of a band.
+    pub fn count(&self, band: Band) -> usize {
+        match band {
+            Band::End => self.count,
+            Band::Feedthrough => self.feedthrough,
+        }
     }
 
-    /// out += Φ_s Φ_sᵀ r (no allocation).
-    pub fn add_projection(&mut self, r: &[f64], out: &mut [f64]) {
+    /// out += Φ_s Φ_sᵀ r over the modes of `band` (no allocation).
+    pub fn add_projection(&mut self, band: Band, r: &[f64], out: &mut [f64]) {
         let m = self.m;
-        for (j, w) in self.weights.iter_mut().enumerate() {
+        let k = self.count(band);
+        for (j, w) in self.weights[..k].iter_mut().enumerate() {
             *w = dot(&self.phi[j * m..(j + 1) * m], r);
         }
-        for (j, w) in self.weights.iter().enumerate() {
+        for (j, w) in self.weights[..k].iter().enumerate() {
             out.iter_mut().zip(&self.phi[j * m..(j + 1) * m]).for_each(|(o, p)| *o += w * p);
         }
     }
