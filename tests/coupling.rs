@@ -4,6 +4,7 @@
 //! (φ_i = cosh βx − cos βx − σ(sinh βx − sin βx): m_eff,i / m = (2σ_i / β_i L)²) and the
 //! linearity of the loads in the root accelerations.
 
+#![allow(clippy::needless_range_loop)] // 6 × 6 index loops read as the matrices they check
 mod common;
 use common::*;
 use ffr_blade::linalg::{Band, BandLu};

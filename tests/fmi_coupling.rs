@@ -176,7 +176,7 @@ fn directional_derivatives_equal_central_differences_of_every_declared_pair() {
             // (error O(d⁶))
             let angle = vr == VR_ROTOR_AZIMUTH || vr == VR_ROTOR_PITCH;
             let d = if angle { 2e-2 } else { x.abs().max(1.0) };
-            let mut central = |d: f64| {
+            let central = |d: f64| {
                 f.set_real(vr, x + d);
                 let up = read_all(&f, &outputs);
                 f.set_real(vr, x - d);

@@ -298,7 +298,7 @@ fn _simulate<'py>(
     };
     let out_vrs = out_names.iter().map(|n| vr_of(n)).collect::<PyResult<Vec<u32>>>()?;
     for (n, vr) in out_names.iter().zip(&out_vrs) {
-        if !matches!(resolve(*vr, ns).map(|r| r.slot), Some(Slot::Output(_) | Slot::RotorOutput(_))) {
+        if !matches!(resolve(*vr, ns).map(|r| r.slot), Some(Slot::Output(_) | Slot::RotorOutput(_) | Slot::InterfaceOutput(_))) {
             return Err(PyValueError::new_err(format!("`{n}` is not an output")));
         }
     }

@@ -134,7 +134,6 @@ const ANGLE_SAMPLES: usize = 7;
 /// spaced samples is (Trefethen, Spectral Methods in MATLAB, ch. 3). No allocation.
 pub fn frame_tangent(rotor: &Rotor, r: &RotorInputs, d: &RotorInputs) -> FrameTangent {
     let mut t = FrameTangent::default();
-    t.shaft_from_root = Matrix3::zeros();
     for k in 0..ROTOR_INPUTS {
         let dk = d.get(k).unwrap_or(0.0);
         if dk == 0.0 {
@@ -195,6 +194,7 @@ pub fn shaft_tangent(
 /// of the frame, `dp` of the root loads and `dshaft` of the shaft loads (`hub_moves` as in
 /// [`InterfaceOutputs::evaluate`]): M_P depends on the state alone, M_S = Tᵀ M_P T on the
 /// frame, the free loads on both. Into `di`.
+#[allow(clippy::too_many_arguments)]
 pub fn interface_tangent(
     now: &InterfaceOutputs,
     frame: &RootFrame,

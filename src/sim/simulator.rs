@@ -414,11 +414,11 @@ impl Simulator {
         r
     }
 
-    /// The blade's instantaneous interface mass at the root, root frame, about the root
-    /// origin: M_I = −∂[F; M]/∂[a₀; ω̇] of the root loads at the current state (6 × 6, row
-    /// r, column k), M_RR − H M_ff⁻¹ M_fR to first order in the deformation — the inertia a
-    /// hub feels at once, the elastic blade's response to a jump in the root acceleration
-    /// being none at the instant of the jump (docs/theory.md §9). No allocation.
+    /// The blade's interface mass at the root, root frame, about the root origin:
+    /// M_I = −∂[F; M]/∂[a₀; ω̇] of the root loads at the current state (6 × 6, row r, column k),
+    /// M_RR − H Φ_f Φ_fᵀ M_fR to first order in the deformation: the rigid mass less the
+    /// effective masses of the modes an input change reaches ([`super::soft`]), the inertia a
+    /// hub feels at once (docs/theory.md §9.1). No allocation.
     pub fn interface_mass(&mut self) -> [[f64; 6]; 6] {
         let mut m = [[0.0; 6]; 6];
         let zero = std::mem::replace(&mut self.zero_loads, Inputs::new(0, HubMotion::default()));
@@ -430,9 +430,8 @@ impl Simulator {
                 d.omega_dot[k - 3] = 1.0;
             }
             let (f, mo) = self.root_load_tangent(&d, &zero);
-            for r in 0..3 {
-                m[r][k] = -f[r];
-                m[r + 3][k] = -mo[r];
+            for (row, c) in m.iter_mut().zip(f.iter().chain(mo.iter())) {
+                row[k] = -c;
             }
         }
         self.zero_loads = zero;
