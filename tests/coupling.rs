@@ -22,25 +22,42 @@ fn lag_blade() -> Blade {
     uniform_blade(&u)
 }
 
-/// Largest |root force y − its value on the particular solution| over 0.4 s of a root
-/// acceleration a₀ = A sin(ωt) ŷ, integrated at step h (communication step h).
-fn particular_solution_error(h: f64) -> (f64, f64) {
+/// Largest |root load − its value on the particular solution| over 0.4 s of a root
+/// acceleration a₀ = A sin(ωt) ŷ (the lag force), or with `spin` of an angular acceleration
+/// ω̇ = A sin(ωt) ẑ from rest (the lag moment), integrated at step h (communication step h).
+fn particular_solution_error(h: f64, spin: bool) -> (f64, f64) {
     let blade = lag_blade();
     let (amp, w) = (1e-3, 2.0 * PI * 2.0);
     let mut sim = Simulator::new(&blade, options(Form::Nodal, h)).unwrap();
     let mut oracle = Simulator::new(&blade, options(Form::Nodal, h)).unwrap();
     let ns = sim.model.aero.station_count();
     let n = sim.model.n;
-    // q_p(t) = −A sin(ωt) Z, (K_s − ω² M) Z = Q_y (the steady load of β = e_y); the O(A²) stress
-    // stiffening of the lateral field is left out (A = 1 mm/s²)
+    // q_p(t) = −A sin(ωt) Z, (K_s − ω² M) Z = Q (the steady load of β = e_y, or of Ã = −ẽ_z:
+    // Ã = ω̇̃ + ω̃ω̃ with the O(A²) ω̃ω̃ left out, as the O(A²) stress stiffening and Coriolis
+    // terms are: A = 1e-3)
     let inv = &sim.model.inv;
     let mut a = Band::zeros(n, inv.mass.kd());
     a.set_combination(&[(1.0, &inv.k_s), (-w * w, &inv.mass)]);
     let mut lu = BandLu::new(n, inv.mass.kd());
     lu.factor(&a).unwrap();
-    let mut z = inv.q_field[1].clone();
+    let mut z = if spin {
+        // ẽ_z = [[0, −1, 0], [1, 0, 0], [0, 0, 0]]: Ã = A sin(ωt) ẽ_z, Q = −(Q_Ã01 − Q_Ã10) per unit
+        inv.q_field[3 + 1].iter().zip(&inv.q_field[3 + 3]).map(|(q01, q10)| q01 - q10).collect::<Vec<f64>>()
+    } else {
+        inv.q_field[1].clone()
+    };
     lu.solve(&mut z);
-    let motion = |t: f64| HubMotion { acc: Vector3::new(0.0, amp * (w * t).sin(), 0.0), ..Default::default() };
+    let motion = |t: f64| {
+        if spin {
+            HubMotion {
+                omega: Vector3::new(0.0, 0.0, amp / w * (1.0 - (w * t).cos())),
+                omega_dot: Vector3::new(0.0, 0.0, amp * (w * t).sin()),
+                ..Default::default()
+            }
+        } else {
+            HubMotion { acc: Vector3::new(0.0, amp * (w * t).sin(), 0.0), ..Default::default() }
+        }
+    };
     let exact = |t: f64| -> (Vec<f64>, Vec<f64>) {
         (z.iter().map(|zi| -amp * (w * t).sin() * zi).collect(), z.iter().map(|zi| -amp * w * (w * t).cos() * zi).collect())
     };
@@ -60,21 +77,24 @@ fn particular_solution_error(h: f64) -> (f64, f64) {
         oracle.set_inputs(&Inputs::new(ns, motion(t))).unwrap();
         oracle.set_state_consistent(t, &x, &v).unwrap();
         oracle.outputs(&mut want);
-        err = err.max((out.root_force[1] - want.root_force[1]).abs());
-        peak = peak.max(want.root_force[1].abs());
+        let (got, exact) = if spin { (out.root_moment[2], want.root_moment[2]) } else { (out.root_force[1], want.root_force[1]) };
+        err = err.max((got - exact).abs());
+        peak = peak.max(exact.abs());
     }
     (err, peak)
 }
 
 #[test]
 fn the_root_loads_converge_at_second_order_on_a_smooth_root_acceleration() {
-    let e: Vec<(f64, f64)> = [2e-3, 1e-3, 5e-4].iter().map(|h| particular_solution_error(*h)).collect();
-    for (k, pair) in e.windows(2).enumerate() {
-        let ratio = pair[0].0 / pair[1].0;
-        eprintln!("h/{}: error {:.3e} of peak {:.3e}, ratio {ratio:.2}", 1 << k, pair[0].0, pair[0].1);
-        assert!(ratio > 3.2, "halving h divides the root-force error by {ratio:.2}, not ~4 (second order): {e:?}");
+    for spin in [false, true] {
+        let e: Vec<(f64, f64)> = [2e-3, 1e-3, 5e-4].iter().map(|h| particular_solution_error(*h, spin)).collect();
+        for (k, pair) in e.windows(2).enumerate() {
+            let ratio = pair[0].0 / pair[1].0;
+            eprintln!("spin {spin}, h/{}: error {:.3e} of peak {:.3e}, ratio {ratio:.2}", 1 << k, pair[0].0, pair[0].1);
+            assert!(ratio > 3.2, "spin {spin}: halving h divides the root-load error by {ratio:.2}, not ~4 (second order): {e:?}");
+        }
+        assert!(e[1].0 < 1e-2 * e[1].1, "spin {spin}: error {:.3e} of peak {:.3e} at h = 1 ms", e[1].0, e[1].1);
     }
-    assert!(e[1].0 < 1e-2 * e[1].1, "error {:.3e} of peak {:.3e} at h = 1 ms", e[1].0, e[1].1);
 }
 
 #[test]
