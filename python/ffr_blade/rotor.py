@@ -153,8 +153,10 @@ class Rotor:
                     pitch=vr["rotor.pitch"], pitch_rate=vr["rotor.pitch_rate"], pitch_acc=vr["rotor.pitch_acc"])
         v_hub_acc = vec("rotor.hub_acc")
         v_load = vec("shaft.force") + vec("shaft.moment")
-        v_free = vec("shaft.force_free") + vec("shaft.moment_free")
-        v_mass = [vr[f"shaft.mass_{b}[{k}]"] for b in ("tt", "tr", "rt", "rr") for k in range(1, 10)]
+        v_free, v_mass = [], []
+        if self.coupling == "augmented":
+            v_free = vec("shaft.force_free") + vec("shaft.moment_free")
+            v_mass = [vr[f"shaft.mass_{b}[{k}]"] for b in ("tt", "tr", "rt", "rr") for k in range(1, 10)]
         unzip = extract(self.fmu, tempfile.mkdtemp(prefix="ffr-rotor-"))
         slaves: List = []
         try:

@@ -6,10 +6,10 @@ TR-1351; tests/python/coleman.py derives and solves it with numpy) and the Deuts
 Blade (tests/fixtures/ground_resonance.toml): uniform, m_b = 30 kg over L = 4.5 m from the hinge
 at e = 0.225 m, S = m L²/2, I = m L³/3, ν_ζ = √(3e/2L) = 0.2739, elastically rigid (its first
 bending mode near 1320 rad/s). Hub: M = 5 and 0.5 times the blades' total mass, springs giving
-√(K_h / (M + N m_b)) = 20 rad/s. The growth rate of the hub's whirl |x + i y| is fitted
-(log-linear) once the other modes have faded, and compared with the least-stable eigenvalue's
-real part (5 %); the unstable range's ends by the sign of the co-simulated growth 2 % inside and
-outside them.
+√(K_h / (M + N m_b)) = 20 rad/s. The exponents of the hub's whirl x + i y are fitted (matrix
+pencil) and the one at the least-stable eigenvalue's frequency compared with its real part
+(5 %), inside and outside the unstable range; the damped range's ends by the sign of the
+co-simulated growth 2 % inside and outside them.
 
 The light hub (0.5 N m_b) needs solver.rho_inf = 0.5 with 1 ms steps: at ρ∞ = 0.8 the blade's
 in-plane bending mode (ω h = 1.3) rings across steps and hands its carried mass back to the
@@ -62,15 +62,38 @@ def least_stable(speed, hub_mass, c_h=0.0, c_zeta=0.0):
     return coleman.eigenvalues(N, M_B, S, I, E, speed, 0.0, c_zeta, hub_mass, k_h, c_h)[0]
 
 
-def growth(fmu, speed, hub_mass, c_h=0.0, duration=2.0, window=(1.0, 2.0), rho_inf=None):
+def whirl(fmu, speed, hub_mass, c_h=0.0, duration=2.0, rho_inf=None):
+    """The hub centre's in-plane motion z = x + i y (every 1 ms) after a push of 1 cm/s."""
     k_h, _ = hub(hub_mass)
     h = rotor.Hub(inertia=1e12, mass=hub_mass, stiffness=k_h, damping=c_h)
     params = {} if rho_inf is None else {"solver.rho_inf": rho_inf}
     r = rotor.Rotor(fmu, blades=N, hub=h, speed=speed, step=1e-3, coupling="augmented", parameters=params)
     res = r.run(duration, hub_velocity=(0.01, 0.0))
-    z = np.abs(res.hub_position[:, 0] + 1j * res.hub_position[:, 1])
-    sel = (res.time >= window[0]) & (res.time <= window[1])
-    return np.polyfit(res.time[sel], np.log(z[sel]), 1)[0]
+    return res.time, res.hub_position[:, 0] + 1j * res.hub_position[:, 1]
+
+
+def poles(t, z, order=4, start=0.5, every=5):
+    """The exponents λ of z(t) ≈ Σ c_k exp(λ_k t), k ≤ order, by the matrix pencil method
+    (Hua & Sarkar 1990) on the samples from `start` on: z of the linear hub–blade system holds
+    the 4 roots of the complex multiblade form (its other motions do not reach the hub)."""
+    sel = t >= start
+    y, dt = z[sel][::every], (t[1] - t[0]) * every
+    n = len(y)
+    m = n // 2
+    hankel = np.array([y[i:i + m + 1] for i in range(n - m)])
+    _, _, vh = np.linalg.svd(hankel, full_matrices=False)
+    v = vh[:order].conj().T
+    return np.log(np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:]).astype(complex)) / dt
+
+
+def growth(fmu, speed, hub_mass, c_h=0.0, c_zeta=0.0, duration=2.0, rho_inf=None):
+    """The co-simulated real part of the mode the multiblade eigenproblem calls least stable
+    (identified by its frequency: the pole nearest to it), and that eigenvalue."""
+    want = least_stable(speed, hub_mass, c_h, c_zeta)
+    t, z = whirl(fmu, speed, hub_mass, c_h, duration, rho_inf)
+    p = poles(t, z)
+    near = p[np.argmin(np.minimum(np.abs(p - want), np.abs(p - np.conj(want))))]
+    return near.real, want.real
 
 
 def test_the_multiblade_eigenproblem_is_the_coleman_quartic():
@@ -88,8 +111,7 @@ def test_the_multiblade_eigenproblem_is_the_coleman_quartic():
 
 @pytest.mark.parametrize("hub_mass, speed, rho_inf", [(5 * N * M_B, 28.73, None), (0.5 * N * M_B, 32.6, 0.5), (0.5 * N * M_B, 20.0, 0.5)])
 def test_the_growth_rate_inside_the_unstable_range(undamped, hub_mass, speed, rho_inf):
-    want = least_stable(speed, hub_mass).real
-    got = growth(undamped, speed, hub_mass, rho_inf=rho_inf)
+    got, want = growth(undamped, speed, hub_mass, rho_inf=rho_inf)
     print(f"hub {hub_mass:.0f} kg, Ω = {speed}: Coleman Re λ = {want:.4f} 1/s, co-simulated {got:.4f} 1/s ({got / want - 1:+.2%})")
     assert want > 1.0
     assert abs(got - want) < 0.05 * want
@@ -124,12 +146,12 @@ def test_the_unstable_range_with_dampers(tmp_path_factory):
     lo, hi = unstable_range(hub_mass, c_h, c_zeta)
     print(f"unstable range with dampers: {lo:.3f} … {hi:.3f} rad/s")
     assert 12.0 < lo < hi < 45.0
-    for speed, unstable in [(lo * 0.98, False), (lo * 1.02, True), (hi * 0.98, True), (hi * 1.02, False)]:
-        want = least_stable(speed, hub_mass, c_h, c_zeta).real
-        got = growth(fmu, speed, hub_mass, c_h, duration=3.0, window=(1.5, 3.0))
+    for speed, unstable in [(10.0, False), (lo * 0.98, False), (lo * 1.02, True), (28.7, True), (hi * 0.98, True), (hi * 1.02, False), (50.0, False)]:
+        got, want = growth(fmu, speed, hub_mass, c_h, c_zeta, duration=3.0)
         print(f"Ω = {speed:.3f}: Coleman Re λ = {want:+.4f}, co-simulated {got:+.4f}")
         assert (want > 0) == unstable
         assert (got > 0) == unstable, f"Ω = {speed:.3f}: co-simulated growth {got:+.4f}, Coleman {want:+.4f}"
+        assert abs(got - want) < 0.05 * abs(want), f"Ω = {speed:.3f}: co-simulated growth {got:+.4f}, Coleman {want:+.4f}"
 
 
 def test_the_deutsch_criterion(tmp_path_factory):
@@ -140,10 +162,9 @@ def test_the_deutsch_criterion(tmp_path_factory):
     threshold = N * S * S * OMEGA_H ** 2 * (1.0 - NU) / (2.0 * NU) / c_h
     for factor, stable in [(1.5, True), (0.5, False)]:
         c_zeta = factor * threshold
-        want = least_stable(speed, hub_mass, c_h, c_zeta).real
         fmu = blade_fmu(tmp_path_factory, lag_damping=c_zeta)
-        got = growth(fmu, speed, hub_mass, c_h, duration=3.0, window=(1.5, 3.0))
+        got, want = growth(fmu, speed, hub_mass, c_h, c_zeta, duration=3.0)
         print(f"C_ζ = {factor} × Deutsch ({c_zeta:.1f} N·m·s/rad): Coleman Re λ = {want:+.4f}, co-simulated {got:+.4f}")
         assert (want < 0) == stable
         assert (got < 0) == stable
-        assert abs(got - want) < 0.05 * abs(want) + 0.02
+        assert abs(got - want) < 0.05 * abs(want)
