@@ -36,8 +36,8 @@ import math
 import os
 import shutil
 import tempfile
-from dataclasses import dataclass, field
-from typing import Callable, Dict, List, Optional, Union
+from dataclasses import dataclass
+from typing import Callable, List, Optional, Union
 
 import numpy as np
 
@@ -84,7 +84,6 @@ class RotorResult:
     hub_force: np.ndarray  # (n, 3), Σ_b R_z(ψ_b) shaft.force_b
     hub_moment: np.ndarray  # (n, 3)
     iterations: np.ndarray
-    extra: Dict[str, np.ndarray] = field(default_factory=dict)
 
     def plot(self, path: Union[str, os.PathLike], title: str = "rotor on a moving hub") -> None:
         """Hub motion and hub loads against time, to an image file (matplotlib)."""
@@ -113,6 +112,13 @@ class RotorResult:
         plt.close(fig)
 
 
+def _trapezoid(psi, speed, x, v, a_n, a, h):
+    """The hub a step h on by the trapezoidal rule from accelerations a_n to a = (Ω̇, ẍ, ÿ):
+    azimuth, speed, in-plane position and velocity."""
+    return (psi + h * speed + 0.25 * h * h * (a_n[0] + a[0]), speed + 0.5 * h * (a_n[0] + a[0]),
+            x + h * v + 0.25 * h * h * (a_n[1:] + a[1:]), v + 0.5 * h * (a_n[1:] + a[1:]))
+
+
 def _rot_z(a: float) -> np.ndarray:
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -137,7 +143,6 @@ class Rotor:
             raise ValueError("blades must be at least 1")
         self.fmu, self.n, self.hub, self.speed0, self.h = str(fmu), int(blades), hub, float(speed), float(step)
         self.coupling, self.parameters, self.pitch = coupling, dict(parameters or {}), pitch
-        self.extrapolate = True
 
     def run(self, duration: float, hub_velocity=(0.0, 0.0)) -> RotorResult:
         """Runs from t = 0 (blades in their steady state at Ω = speed, the hub centre at rest at
@@ -216,7 +221,7 @@ class Rotor:
             s.enterInitializationMode()
             blade_inputs(s, b, 0.0, psi, speed, a)
             s.exitInitializationMode()
-        a, _ = self._solve(slaves, 0.0, psi, speed, x, v, a, a, x, v, v_load, v_free, v_mass, v_in, v_hub_acc, initial=True)
+        a, _ = self._solve(slaves, 0.0, psi, speed, a, a, x, v, v_load, v_free, v_mass, v_in, v_hub_acc, initial=True)
         a_prev = a.copy()
         steps = int(round(duration / h))
         rec = {k: [] for k in ("t", "psi", "speed", "acc", "x", "xdd", "F", "M", "it")}
@@ -242,20 +247,15 @@ class Rotor:
                 a_new, iters, jac = self._iterate(slaves, t, psi, speed, x, v, a, guess, jac, blade_inputs, v_load, v_in,
                                                   v_hub_acc)
             else:
-                rates = (a - a_prev) / h if self.extrapolate else np.zeros(3)
+                rates = (a - a_prev) / h
                 for b, s in enumerate(slaves):
                     blade_inputs(s, b, t, psi, speed, a, rates)
                     self._do_step(s, b, t)
                 # the hub at t_{n+1} as a function of the new accelerations (trapezoidal rule),
                 # the blades' position inputs from the extrapolated accelerations
-                a_new, iters = self._solve(slaves, t + h, psi, speed, x, v, a, guess, x, v, v_load, v_free, v_mass, v_in,
-                                           v_hub_acc)
+                a_new, iters = self._solve(slaves, t + h, psi, speed, a, guess, x, v, v_load, v_free, v_mass, v_in, v_hub_acc)
             a_prev, a = a, a_new
-            psi += h * speed + 0.25 * h * h * (a_prev[0] + a[0])
-            speed += 0.5 * h * (a_prev[0] + a[0])
-            if moves:
-                x = x + h * v + 0.25 * h * h * (a_prev[1:] + a[1:])
-                v = v + 0.5 * h * (a_prev[1:] + a[1:])
+            psi, speed, x, v = _trapezoid(psi, speed, x, v, a_prev, a, h)
             # the blades see the final inputs at t_{n+1} (for the loads recorded)
             for b, s in enumerate(slaves):
                 blade_inputs(s, b, t + h, psi, speed, a)
@@ -291,10 +291,7 @@ class Rotor:
                 s.setFMUstate(saved[b])
                 blade_inputs(s, b, t, psi, speed, a_n, (a_end - a_n) / h)
                 self._do_step(s, b, t)
-            ps = psi + h * speed + 0.25 * h * h * (a_n[0] + a_end[0])
-            sp = speed + 0.5 * h * (a_n[0] + a_end[0])
-            xx = x + h * v + 0.25 * h * h * (a_n[1:] + a_end[1:])
-            vv = v + 0.5 * h * (a_n[1:] + a_end[1:])
+            ps, sp, xx, vv = _trapezoid(psi, speed, x, v, a_n, a_end, h)
             for b, s in enumerate(slaves):
                 blade_inputs(s, b, t + h, ps, sp, a_end)
             sizes = [0.0]
@@ -348,26 +345,17 @@ class Rotor:
                 sizes[0] += np.abs(y).sum()
         return F, M
 
-    def _solve(self, slaves, t1, psi, speed, x, v, a_n, guess, x_n, v_n, v_load, v_free, v_mass, v_in, v_hub_acc,
-               initial=False):
+    def _solve(self, slaves, t1, psi, speed, a_n, guess, x_n, v_n, v_load, v_free, v_mass, v_in, v_hub_acc, initial=False):
         """The accelerations at t1 = t_n + h: hub equations with the blade loads of `coupling`.
         Returns (a, iterations)."""
         n, h, hub = self.n, self.h, self.hub
         moves = hub.mass is not None
         # the hub at t1 for accelerations a: speed, azimuth, position and velocity (trapezoid);
         # at the initial point (t1 = 0) the state itself
-        c1 = 0.0 if initial else 0.5 * h
-        c2 = 0.0 if initial else 0.25 * h * h
-
-        def kin(a):
-            sp = speed + c1 * (a_n[0] + a[0])
-            ps = psi + (0.0 if initial else h * speed) + c2 * (a_n[0] + a[0])
-            xx = x_n + (0.0 if initial else h) * v_n + c2 * (a_n[1:] + a[1:])
-            vv = v_n + c1 * (a_n[1:] + a[1:])
-            return ps, sp, xx, vv
-
+        step = 0.0 if initial else h
+        c1, c2 = 0.5 * step, 0.25 * step * step
         # position/velocity inputs at t1 from the guess; for "explicit" the accelerations too
-        ps, sp, xx, vv = kin(guess)
+        ps, sp, _, _ = _trapezoid(psi, speed, x_n, v_n, a_n, guess, step)
         held = a_n if self.coupling == "explicit" else guess
         for b, s in enumerate(slaves):
             psi_b = ps + 2.0 * math.pi * b / n
@@ -393,7 +381,7 @@ class Rotor:
             A = np.zeros((3, 3))
             A[0, 0] = hub.inertia
             if moves:
-                A[1, 1] = A[2, 2] = hub.mass + (0.0 if initial else c1 * hub.damping + c2 * hub.stiffness)
+                A[1, 1] = A[2, 2] = hub.mass + c1 * hub.damping + c2 * hub.stiffness
             else:
                 A[1, 1] = A[2, 2] = 1.0
             return A
@@ -402,8 +390,8 @@ class Rotor:
             r = np.zeros(3)
             r[0] = q + m_z
             if moves:
-                x0 = x_n + (0.0 if initial else h) * v_n + c2 * a_n[1:]
-                v0 = v_n + c1 * a_n[1:]
+                # the part of the position and velocity at t1 the new accelerations do not move
+                _, _, x0, v0 = _trapezoid(psi, speed, x_n, v_n, a_n, np.zeros(3), step)
                 r[1:] = f_h[:2] - hub.damping * v0 - hub.stiffness * x0
             return r
 

@@ -166,13 +166,9 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
 
     /// a = M⁻¹ (f − C v − K x).
     pub fn consistent_acceleration(&mut self) {
-        let (st, sc) = (&mut self.state, &mut self.scratch);
-        self.k.mul_vec(&st.x, &mut sc.t1);
-        self.c.mul_vec(&st.v, &mut sc.t2);
-        for i in 0..self.m {
-            st.a[i] = self.f[i] - sc.t1[i] - sc.t2[i];
-        }
-        self.mass_lu.solve_in_place(&mut st.a);
+        Self::residual(&self.k, &self.c, &self.f, &self.state, &mut self.scratch, &mut self.out.t);
+        self.state.a.copy_from_slice(&self.out.t);
+        self.mass_lu.solve_in_place(&mut self.state.a);
     }
 
     /// r = f − C v − K x under the current K, C and f, into `r` (no allocation).
@@ -205,9 +201,9 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// consistent one, M⁻¹ (f − C v − K x) (the generalised-α algorithmic acceleration lags the
     /// communication point by (α_f − α_m) h and overshoots a jump of the load by 1/(1 − α_m)).
     /// At other inputs (set since, K, C and f assembled for them) the change of the residual
-    /// answered by the soft modes only: M⁻¹ r_end + Φ_s Φ_sᵀ (r − r_end) ([`SoftModes`]).
-    /// No allocation.
-    pub fn output_acceleration(&mut self, soft: &mut SoftModes, at_end: bool) -> &[f64] {
+    /// answered by the soft modes only: a_end + Φ_f Φ_fᵀ (r − r_end) ([`SoftModes`]). Read it
+    /// with [`Self::consistent`]; no allocation.
+    pub fn output_acceleration(&mut self, soft: &mut SoftModes, at_end: bool) {
         let o = &mut self.out;
         o.a.copy_from_slice(&o.a_end);
         if !at_end {
@@ -215,7 +211,6 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             o.t.iter_mut().zip(&o.r_end).for_each(|(t, r)| *t -= r);
             soft.add_projection(Band::Feedthrough, &o.t, &mut o.a);
         }
-        &self.out.a
     }
 
     /// The last [`Self::output_acceleration`].
