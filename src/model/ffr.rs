@@ -23,6 +23,7 @@
 //! masses, and the mass samples (Gauss points and point masses).
 
 use super::blade::{Blade, RootCondition};
+use super::configuration::ReferenceShape;
 use super::dofs::{self, scatter, scatter_vec, Assembly, KD};
 use super::element::{self, Mat6x12, GAUSS};
 use super::geometric::{elastic_offset, GeometricStiffness, UnitResultants};
@@ -87,12 +88,22 @@ pub struct FfrModel {
     /// Steady station loads the analyses linearise about, packed [f₁; m₁; …] (N/m, N·m/m;
     /// empty: none), stiffening through `inv.k_load` ([`FfrModel::set_steady_loads`]).
     pub steady_loads: Vec<f64>,
+    /// The steady deflected shape the model is built on and linearised about, None for the
+    /// undeformed blade ([`super::reference::steady_reference`]).
+    pub reference: Option<ReferenceShape>,
 }
 
 impl FfrModel {
-    /// Builds the model. The blade must be valid ([`Blade::validate`] returned nothing).
+    /// Builds the model of the undeformed blade. The blade must be valid
+    /// ([`Blade::validate`] returned nothing).
     pub fn new(blade: &Blade, options: ModelOptions) -> FfrModel {
-        let mesh = Mesh::new(blade);
+        FfrModel::on_mesh(blade, options, Mesh::new(blade))
+    }
+
+    /// Builds the model on `mesh`, the blade's own ([`Mesh::new`]) or one on a deformed
+    /// configuration of it ([`Mesh::deformed`]), stress-free: [`super::reference`] adds the
+    /// prestress and the reference shape of a deflected reference.
+    pub fn on_mesh(blade: &Blade, options: ModelOptions, mesh: Mesh) -> FfrModel {
         let nn = mesh.nodes.len();
         let (dof, n) = dofs::number(nn, blade.root);
         let aero = AeroModel::new(&Assembly { mesh: &mesh, dof: &dof, n, projection: options.projection }, &blade.aero);
@@ -110,6 +121,7 @@ impl FfrModel {
                 q_field: vec![vec![0.0; n]; N_FIELD_BASIS],
                 damping: DampingTerm::None,
                 k_load: Vec::new(),
+                prestress: Vec::new(),
             },
             aero,
             s_bar: [vec![0.0; n], vec![0.0; n], vec![0.0; n]],
@@ -120,6 +132,7 @@ impl FfrModel {
             node_polar: vec![0.0; nn],
             samples: Vec::new(),
             steady_loads: Vec::new(),
+            reference: None,
         };
         model.collect_samples(blade);
         model.assemble_inertia(options.projection);
@@ -247,22 +260,9 @@ impl FfrModel {
     }
 
     fn assemble_stiffness(&mut self) {
-        for (e, el) in self.mesh.elements.iter().enumerate() {
-            let mid = self.mesh.section_at(el.arc(0.5));
-            let secs: [element::SectionStiffness; 4] = GAUSS.map(|(sig, _)| {
-                let s = self.mesh.section_at(el.arc(sig));
-                element::SectionStiffness {
-                    ea: s.ea,
-                    gj: s.gj,
-                    ei_flap: s.ei_flap,
-                    ei_lag: s.ei_lag,
-                    ei_flap_lag: s.ei_flap_lag,
-                    tc: [s.tc[0] - mid.sc[0], s.tc[1] - mid.sc[1]],
-                    delta: s.twist - mid.twist,
-                }
-            });
-            let kl = element::stiffness_local(el.length, &secs, mid.sc);
-            let kg = element::matrix_global(&kl, &el.frame(mid.twist));
+        for e in 0..self.mesh.elements.len() {
+            let (kl, frame) = self.mesh.element_stiffness(e);
+            let kg = element::matrix_global(&kl, &frame);
             let map = self.map(e);
             scatter(&mut self.inv.k_s, &map, &kg);
         }

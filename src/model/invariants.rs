@@ -56,6 +56,10 @@ pub struct Invariants<M> {
     /// [f₁; m₁; …; f_N; m_N] (`AeroModel::load_stiffness`); empty where the loads' steady
     /// stress is not modelled.
     pub k_load: Vec<M>,
+    /// The prestress of a deflected reference: the internal force that holds the blade in its
+    /// reference shape, taken off every steady load so that the reference motion and loads
+    /// leave it there (q = 0). Empty for the undeformed blade.
+    pub prestress: Vec<f64>,
 }
 
 impl<M: Matrix> Invariants<M> {
@@ -107,8 +111,15 @@ impl<M: Matrix> Invariants<M> {
         c.set_combination(&terms);
     }
 
-    /// Q₀ = Σ cₖ Q_k, the steady load of the motion's body-force field, into `q`.
+    /// Q₀ = Σ cₖ Q_k − Q_pre, the steady load of the motion's body-force field less the
+    /// prestress of a deflected reference, into `q`.
     pub fn steady_load_into(&self, motion: &HubMotion, q: &mut [f64]) {
+        self.field_load_into(motion, q);
+        q.iter_mut().zip(&self.prestress).for_each(|(x, p)| *x -= p);
+    }
+
+    /// Σ cₖ Q_k alone, the body forces of the motion on the reference shape, into `q`.
+    pub fn field_load_into(&self, motion: &HubMotion, q: &mut [f64]) {
         let c = motion.field().coefficients();
         q.iter_mut().for_each(|x| *x = 0.0);
         for (ck, qk) in c.iter().zip(&self.q_field) {
@@ -155,6 +166,7 @@ impl<M: Matrix> Invariants<M> {
             q_field: self.q_field.iter().map(|v| vector(v)).collect(),
             damping: damping(&self.damping),
             k_load: self.k_load.iter().map(&matrix).collect(),
+            prestress: if self.prestress.is_empty() { Vec::new() } else { vector(&self.prestress) },
         }
     }
 }

@@ -177,6 +177,14 @@ impl AeroModel {
         self.rows[j].frame
     }
 
+    /// Replaces the stations' undeformed frames: a model built on a deflected reference
+    /// gives those of the undeformed blade, from which its outputs are measured.
+    pub(crate) fn set_station_frames(&mut self, frames: Vec<StationFrame>) {
+        for (row, f) in self.rows.iter_mut().zip(frames) {
+            row.frame = f;
+        }
+    }
+
     /// The projection matrix B (n × 6N, column-major).
     pub fn matrix(&self) -> &[f64] {
         &self.b

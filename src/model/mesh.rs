@@ -7,6 +7,7 @@
 //! the section about t, positive leading edge up.
 
 use super::blade::{Blade, Discretisation, Section};
+use super::element::{self, Mat12, GAUSS};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// One straight element between two nodes.
@@ -109,6 +110,26 @@ impl Mesh {
         .min(ss.len() - 2);
         let t = ((s - ss[i]) / (ss[i + 1] - ss[i])).clamp(0.0, 1.0);
         Section::lerp(&self.sections[i], &self.sections[i + 1], t)
+    }
+
+    /// Element e's structural stiffness in its section frame at the mid twist (local DOFs,
+    /// [`element::stiffness_local`] on its length) and that frame (columns t, e₂, e₃).
+    pub fn element_stiffness(&self, e: usize) -> (Mat12, Matrix3<f64>) {
+        let el = &self.elements[e];
+        let mid = self.section_at(el.arc(0.5));
+        let secs: [element::SectionStiffness; 4] = GAUSS.map(|(sig, _)| {
+            let s = self.section_at(el.arc(sig));
+            element::SectionStiffness {
+                ea: s.ea,
+                gj: s.gj,
+                ei_flap: s.ei_flap,
+                ei_lag: s.ei_lag,
+                ei_flap_lag: s.ei_flap_lag,
+                tc: [s.tc[0] - mid.sc[0], s.tc[1] - mid.sc[1]],
+                delta: s.twist - mid.twist,
+            }
+        });
+        (element::stiffness_local(el.length, &secs, mid.sc), el.frame(mid.twist))
     }
 
     /// Element containing arc length s and the local coordinate σ there.

@@ -10,6 +10,7 @@
 //! summations the tests check the fast paths against.
 
 pub mod blade;
+pub mod configuration;
 pub mod damping;
 pub mod dofs;
 pub mod element;
@@ -21,6 +22,7 @@ pub mod kinematics;
 pub mod loads;
 pub mod mesh;
 pub mod oracle;
+pub mod reference;
 pub mod resultants;
 pub mod section;
 pub mod validate;
