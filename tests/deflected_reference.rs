@@ -226,3 +226,23 @@ fn hinged_blade_flaps_about_its_steady_cone() {
     assert!(rel(ours, exact) < 2e-4, "deflected {ours} vs {exact}");
     assert!(rel(undeformed, exact) > 5e-3, "the undeformed reference should be off: {undeformed} vs {exact}");
 }
+
+#[test]
+fn print_checks() {
+    use ffr_blade::model::linearisation::LinearisationCheck;
+    let mut paths: Vec<_> = std::fs::read_dir("tests/fixtures").unwrap().map(|f| f.unwrap().path()).collect();
+    for d in ["tests/fixtures/bmodes", "tests/fixtures/bmodes_precone", "tests/fixtures/bmodes_tip_mass", "tests/fixtures/bmodes_signs"] {
+        paths.extend(std::fs::read_dir(d).unwrap().map(|f| f.unwrap().path()));
+    }
+    paths.push("src/io/default_blade.toml".into());
+    for p in paths {
+        if p.extension().map(|e| e == "toml" || e == "bmi").unwrap_or(false) {
+            let Ok(blade) = load_blade(&p) else { continue };
+            let motion = steady_rotation(&blade.rotor, blade.rotor.nominal_speed);
+            let model = FfrModel::new(&blade, ModelOptions::default());
+            let Some(q) = steady_deflection(&model, &motion, None) else { continue };
+            let c = LinearisationCheck::new(&model, &motion.omega, &q);
+            eprintln!("{}: {} {}", p.display(), c.exceeded(), c.describe());
+        }
+    }
+}

@@ -7,7 +7,9 @@
 //! where frequencies cross.
 
 use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind, Weighted};
-use crate::model::{steady_rotation, FfrModel, Rotor};
+use crate::model::mesh::Mesh;
+use crate::model::reference::{model_about, Reference};
+use crate::model::{dofs, steady_rotation, Blade, FfrModel, HubMotion, ModelOptions, Rotor};
 use std::collections::BTreeMap;
 
 /// One point of a Campbell line.
@@ -79,15 +81,56 @@ fn relabel(lines: &mut [Line], si: usize) {
     }
 }
 
-/// Campbell diagram of `count` lines over `speeds` (rad/s).
+/// Campbell diagram of `count` lines over `speeds` (rad/s), every speed linearised about the
+/// one model (the undeformed blade, or any one reference).
 pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -> Result<Campbell, ModalError> {
+    campbell_of(speeds, count, model.n, |si, wanted| {
+        let modes = modes_at(model, &steady_rotation(rotor, speeds[si]), wanted)?;
+        let weighted = modes.iter().map(|m| Weighted::new(&model.inv.mass, &m.shape)).collect();
+        Ok((modes, weighted))
+    })
+}
+
+/// Campbell diagram with the model linearised at each speed about `reference` under the
+/// steady rotation and the steady station loads `loads` (packed, root frame; empty: none):
+/// with [`Reference::Deflected`] a model per speed, on that speed's steady deflected shape.
+/// The DOF numbering is the same at every speed, so the lines are tracked as for one model.
+pub fn campbell_about(
+    blade: &Blade,
+    options: ModelOptions,
+    reference: Reference,
+    loads: &[f64],
+    speeds: &[f64],
+    count: usize,
+) -> Result<Campbell, ModalError> {
+    if reference == Reference::Undeformed {
+        let model = model_about(blade, options, reference, &HubMotion::default(), loads).map_err(|e| ModalError::Reference(e.to_string()))?;
+        return campbell(&model, &blade.rotor, speeds, count);
+    }
+    let n = dofs::number(Mesh::new(blade).nodes.len(), blade.root).1;
+    campbell_of(speeds, count, n, |si, wanted| {
+        let motion = steady_rotation(&blade.rotor, speeds[si]);
+        let model = model_about(blade, options, reference, &motion, loads).map_err(|e| ModalError::Reference(at_speed(speeds[si], &e)))?;
+        let modes = modes_at(&model, &motion, wanted)?;
+        let weighted = modes.iter().map(|m| Weighted::new(&model.inv.mass, &m.shape)).collect();
+        Ok((modes, weighted))
+    })
+}
+
+fn at_speed(speed: f64, e: &dyn std::fmt::Display) -> String {
+    format!("at rotor speed {speed:.4} rad/s ({:.2} rpm): {e}", speed * 30.0 / std::f64::consts::PI)
+}
+
+/// The modes at speed index si (`wanted` of them) with their M-weighted shapes.
+type SpeedModes = Result<(Vec<Mode>, Vec<Weighted>), ModalError>;
+
+/// The diagram from `solve`, which gives the modes of each speed: the speeds solved on all
+/// cores, then tracked sequentially.
+fn campbell_of(speeds: &[f64], count: usize, n: usize, solve: impl Fn(usize, usize) -> SpeedModes + Sync) -> Result<Campbell, ModalError> {
     let extra = (count / 2).clamp(3, 4);
-    // the speeds are independent: solve them on all cores, then track sequentially
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(speeds.len().max(1));
-    let solve = |si: usize| {
-        modes_at(model, &steady_rotation(rotor, speeds[si]), if si == 0 { count } else { (count + extra).min(model.n.max(count)) })
-    };
-    let mut all: Vec<Option<Result<Vec<Mode>, ModalError>>> = (0..speeds.len()).map(|_| None).collect();
+    let solve = |si: usize| solve(si, if si == 0 { count } else { (count + extra).min(n.max(count)) });
+    let mut all: Vec<Option<SpeedModes>> = (0..speeds.len()).map(|_| None).collect();
     if workers <= 1 {
         for (si, slot) in all.iter_mut().enumerate() {
             *slot = Some(solve(si));
@@ -109,17 +152,16 @@ pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -
     let mut lines: Vec<Line> = Vec::new();
     let mut last: Vec<Weighted> = Vec::new();
     for (si, res) in all.into_iter().enumerate() {
-        let cand = res.unwrap_or(Err(ModalError::NoConvergence))?;
+        let (cand, weighted) = res.unwrap_or(Err(ModalError::NoConvergence))?;
         if si == 0 {
             let labels = label_modes(&cand);
             for (m, label) in cand.iter().zip(labels) {
                 lines.push(Line { label, kind: m.kind, points: vec![point(m, 1.0)] });
-                last.push(Weighted::new(&model.inv.mass, &m.shape));
             }
+            last = weighted;
             relabel(&mut lines, 0);
             continue;
         }
-        let weighted: Vec<Weighted> = cand.iter().map(|c| Weighted::new(&model.inv.mass, &c.shape)).collect();
         let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
         for (li, prev) in last.iter().enumerate() {
             for (ci, c) in weighted.iter().enumerate() {

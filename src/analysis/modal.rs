@@ -29,6 +29,9 @@ pub enum ModalError {
     Damping(String),
     #[error("at rotor speed {speed:.4} rad/s ({rpm:.2} rpm): {source}", rpm = speed * 30.0 / std::f64::consts::PI)]
     Basis { speed: f64, source: EigenError },
+    /// No model about the reference asked for (the steady deflected shape not found).
+    #[error("{0}")]
+    Reference(String),
 }
 
 /// Dominant character of a mode shape.

@@ -3,9 +3,10 @@
 mod plot;
 pub mod simulate;
 
-use crate::analysis::campbell::{campbell, label_modes, Campbell};
+use crate::analysis::campbell::{campbell_about, label_modes, Campbell};
 use crate::analysis::modal::{instability, modes_at};
 use crate::io::blade_or_default_with_warnings;
+use crate::model::reference::{model_about, Reference};
 use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, GeometricStiffness, ModelOptions, Projection};
 use clap::{Args, Parser, Subcommand};
 use std::fmt::Write as _;
@@ -45,6 +46,12 @@ struct ModelArgs {
     /// `moment = [mx, my, mz]` (N·m/m), root frame (docs/blade-format.md).
     #[arg(long, value_name = "FILE")]
     aero_load: Option<PathBuf>,
+    /// The configuration the blade is linearised about at each speed: deflected (the steady
+    /// deflected shape under the centrifugal load and the --aero-load loads, solved
+    /// geometrically nonlinear: the operating state) or undeformed (the blade file's geometry,
+    /// as BModes does).
+    #[arg(long, default_value = "deflected", value_parser = reference_parser())]
+    reference: Reference,
 }
 
 #[derive(serde::Deserialize)]
@@ -159,6 +166,12 @@ fn projection_parser() -> impl clap::builder::TypedValueParser<Value = Projectio
     clap::builder::PossibleValuesParser::new(["complemented", "translational"]).map(|s| s.parse().unwrap_or(Projection::Complemented))
 }
 
+/// The values of --reference, listed in --help.
+fn reference_parser() -> impl clap::builder::TypedValueParser<Value = Reference> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(["deflected", "undeformed"]).map(|s| s.parse().unwrap_or(Reference::Deflected))
+}
+
 /// The values of --geometric-stiffness, listed in --help.
 fn geometric_parser() -> impl clap::builder::TypedValueParser<Value = GeometricStiffness> {
     use clap::builder::TypedValueParser as _;
@@ -226,30 +239,43 @@ fn load(args: &ModelArgs) -> Result<Blade, String> {
     Ok(blade)
 }
 
-/// The model, with the steady aero loads of `--aero-load` set, and their generalised load.
-fn model(blade: &Blade, projection: Projection, m: &ModelArgs) -> Result<(FfrModel, Option<Vec<f64>>), String> {
-    let mut fm = FfrModel::new(blade, ModelOptions { projection, geometric_stiffness: m.geometric_stiffness });
+/// The steady aero loads of `--aero-load` (packed; empty: none).
+fn steady_loads(blade: &Blade, m: &ModelArgs) -> Result<Vec<f64>, String> {
+    match &m.aero_load {
+        Some(path) => read_aero_load(path, blade.aero.stations.len()),
+        None => Ok(Vec::new()),
+    }
+}
+
+/// The model at rotor speed `speed` about `--reference`, with the steady aero loads of
+/// `--aero-load` set, and their generalised load.
+fn model(blade: &Blade, projection: Projection, m: &ModelArgs, speed: f64) -> Result<(FfrModel, Option<Vec<f64>>), String> {
+    let options = ModelOptions { projection, geometric_stiffness: m.geometric_stiffness };
+    let loads = steady_loads(blade, m)?;
+    let fm = model_about(blade, options, m.reference, &steady_rotation(&blade.rotor, speed), &loads).map_err(|e| {
+        let rpm = speed * 30.0 / std::f64::consts::PI;
+        format!("{}: at {rpm:.2} rpm: {e}", blade.name)
+    })?;
     if let Some(n) = m.elements {
         let used = fm.mesh.elements.len();
         if used != n && projection == m.inertial_loads {
             eprintln!("warning: --elements {n}: the blade axis has kinks, and every straight run between them needs at least one element: using {used} elements");
         }
     }
-    let mut external = None;
-    if let Some(path) = &m.aero_load {
-        let loads = read_aero_load(path, blade.aero.stations.len())?;
-        external = Some(fm.aero.project(&loads));
-        fm.set_steady_loads(loads).map_err(|e| format!("{}: {e}", path.display()))?;
-    }
+    let external = (!loads.is_empty()).then(|| fm.aero.project(&loads));
     Ok((fm, external))
 }
 
 /// Warns on stderr where the linearisation at a speed is not to be trusted: a steady
-/// deflection too large for it, unstable modes.
+/// deflection about the model's reference beyond what it vouches for, unstable modes.
 fn warn_linearisation(fm: &FfrModel, external: Option<&[f64]>, rotor: &crate::model::Rotor, speed: f64, unstable: &[String]) {
     let rpm = speed * 30.0 / std::f64::consts::PI;
-    if let Some(w) = crate::analysis::statics::linearisation_warning(fm, &steady_rotation(rotor, speed), external) {
-        eprintln!("warning: at {rpm:.2} rpm {w}");
+    if let Some(c) = crate::analysis::statics::linearisation_check(fm, &steady_rotation(rotor, speed), external) {
+        if c.exceeded() {
+            let about = if fm.reference.is_some() { "the deflected reference" } else { "the undeformed blade" };
+            let hint = if fm.reference.is_some() { "" } else { "; linearise about the steady deflected shape with --reference deflected" };
+            eprintln!("warning: at {rpm:.2} rpm the steady deflection is beyond what the linearisation about {about} vouches for: {}{hint}", c.describe());
+        }
     }
     warn_linearisation_modes(speed, unstable);
 }
@@ -347,8 +373,9 @@ fn run_campbell(
     };
     let mut results = Vec::new();
     for p in &projections {
-        let (fm, external) = model(&blade, *p, m)?;
-        let c = campbell(&fm, &blade.rotor, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
+        let options = ModelOptions { projection: *p, geometric_stiffness: m.geometric_stiffness };
+        let loads = steady_loads(&blade, m)?;
+        let c = campbell_about(&blade, options, m.reference, &loads, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
         for (si, w) in c.speeds.iter().enumerate() {
             let unstable: Vec<String> = c
                 .lines
@@ -360,7 +387,9 @@ fn run_campbell(
                 })
                 .collect();
             // the steady deflection does not depend on the projection's Campbell lines: once
-            if Some(p) == projections.first() {
+            // (about a deflected reference it is zero at every speed: its own)
+            if Some(p) == projections.first() && m.reference == Reference::Undeformed {
+                let (fm, external) = model(&blade, *p, m, *w)?;
                 warn_linearisation(&fm, external.as_deref(), &blade.rotor, *w, &unstable);
             } else {
                 warn_linearisation_modes(*w, &unstable);
@@ -387,7 +416,7 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
         Some(r) => return Err(format!("--rpm {r}: must be a non-negative number")),
         None => blade.rotor.nominal_speed,
     };
-    let (fm, external) = model(&blade, m.inertial_loads, m)?;
+    let (fm, external) = model(&blade, m.inertial_loads, m, speed)?;
     let modes = modes_at(&fm, &steady_rotation(&blade.rotor, speed), m.modes).map_err(|e| e.to_string())?;
     let labels = label_modes(&modes);
     let unstable: Vec<String> = modes
@@ -399,12 +428,13 @@ fn run_modes(m: &ModelArgs, rpm: Option<f64>) -> Result<(), String> {
     warn_linearisation(&fm, external.as_deref(), &blade.rotor, speed, &unstable);
     println!("{}", blade.name);
     println!(
-        "rotor speed {:.3} rpm ({:.4} rad/s), {} elements, {} DOFs, inertial loads {}",
+        "rotor speed {:.3} rpm ({:.4} rad/s), {} elements, {} DOFs, inertial loads {}, reference {}",
         speed * 30.0 / std::f64::consts::PI,
         speed,
         fm.mesh.elements.len(),
         fm.n,
-        m.inertial_loads
+        m.inertial_loads,
+        m.reference
     );
     println!(
         "{:>4}  {:>12}  {:>10}  {:>10}  {:<11} {:>5} {:>5} {:>5} {:>5}",

@@ -19,6 +19,7 @@ pub mod geometric;
 pub mod hub;
 pub mod invariants;
 pub mod kinematics;
+pub mod linearisation;
 pub mod loads;
 pub mod mesh;
 pub mod oracle;

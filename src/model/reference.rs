@@ -145,18 +145,26 @@ pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion
         let stalled = last_step < STALL_STEP && residual > 0.25 * previous;
         previous = residual;
         if residual <= TOLERANCE || last_step < STEP_TOLERANCE || stalled {
+            if iteration > 0 {
+                let k = model.stiffness(motion);
+                let mut lu = BandLu::new(model.n, k.kd());
+                match lu.factor(&k).map(|_| lu.negative_pivots()) {
+                    Ok(0) => {}
+                    Ok(negative_pivots) => return Err(ReferenceError::Unstable { iteration, negative_pivots }),
+                    Err(_) => return Err(ReferenceError::Unstable { iteration, negative_pivots: 0 }),
+                }
+            }
             return Ok(finish(model, config, external, undeformed_stations, iteration, residual, &mesh0));
         }
         if iteration == MAX_ITERATIONS {
             break;
         }
+        // the tangent may be indefinite on the way (the undeformed coned blade's spurious
+        // divergence is what the reference removes): only the converged one must be stable
         let k = model.stiffness(motion);
         let mut lu = BandLu::new(model.n, k.kd());
-        let negative = lu.factor(&k).map(|_| lu.negative_pivots());
-        match negative {
-            Ok(0) => {}
-            Ok(negative_pivots) => return Err(ReferenceError::Unstable { iteration, negative_pivots }),
-            Err(_) => return Err(ReferenceError::Unstable { iteration, negative_pivots: 0 }),
+        if lu.factor(&k).is_err() {
+            return Err(ReferenceError::Unstable { iteration, negative_pivots: 0 });
         }
         lu.solve(&mut r);
         if !r.iter().all(|x| x.is_finite()) {

@@ -14,7 +14,8 @@ use crate::linalg::{dot, project_rows};
 use crate::model::hub::N_FIELD_BASIS;
 use crate::model::resultants::InertialMaps;
 use crate::model::{FfrModel, HubMotion};
-use nalgebra::Vector3;
+use crate::model::reference::compose;
+use nalgebra::{Matrix3, Vector3};
 
 #[derive(Clone, Debug)]
 pub struct OutputMap {
@@ -31,6 +32,16 @@ pub struct OutputMap {
     tip: Vec<f64>,
     station_disp: Vec<f64>,
     station_rot: Vec<f64>,
+    /// A deflected reference's own displacement and rotation of the tip and of each station,
+    /// which the motion outputs add to the elastic motion about it (they are measured from the
+    /// undeformed blade); None for the undeformed reference.
+    reference: Option<ReferenceOffsets>,
+}
+
+#[derive(Clone, Debug)]
+struct ReferenceOffsets {
+    tip: (Vector3<f64>, Matrix3<f64>),
+    stations: Vec<(Vector3<f64>, Matrix3<f64>)>,
 }
 
 impl OutputMap {
@@ -61,6 +72,7 @@ impl OutputMap {
             tip,
             station_disp,
             station_rot,
+            reference: model.reference.as_ref().map(|r| ReferenceOffsets { tip: r.tip, stations: r.stations.clone() }),
         }
     }
 
@@ -81,6 +93,7 @@ impl OutputMap {
             tip: p(&self.tip),
             station_disp: p(&self.station_disp),
             station_rot: p(&self.station_rot),
+            reference: self.reference.clone(),
         }
     }
 
@@ -147,6 +160,12 @@ impl OutputMap {
             out.aero_disp[j] = vec3(&self.station_disp, 3 * j, x);
             out.aero_vel[j] = vec3(&self.station_disp, 3 * j, v);
             out.aero_rot[j] = vec3(&self.station_rot, 3 * j, x);
+        }
+        if let Some(r) = &self.reference {
+            (out.tip_disp, out.tip_rot) = compose(&r.tip, out.tip_disp, out.tip_rot);
+            for (j, s) in r.stations.iter().enumerate() {
+                (out.aero_disp[j], out.aero_rot[j]) = compose(s, out.aero_disp[j], out.aero_rot[j]);
+            }
         }
     }
 }

@@ -20,7 +20,7 @@ use super::signals::{Inputs, Outputs};
 use super::soft::SoftModes;
 use crate::linalg::{Band, BandLu, Dense, DenseLu};
 use crate::model::invariants::DampingTerm;
-use crate::model::{steady_rotation, Blade, FfrModel, HubMotion};
+use crate::model::{steady_rotation, Blade, FfrModel, HubMotion, Rotor};
 use nalgebra::Vector3;
 
 // one per simulator, so the modal variant's size costs nothing worth a box
@@ -103,7 +103,18 @@ impl Simulator {
         if !(options.h_max.is_finite() && options.h_max > 0.0) {
             return Err(DynamicsError::Step(options.h_max));
         }
-        let model = FfrModel::new(blade, options.model);
+        Simulator::from_model(FfrModel::new(blade, options.model), &blade.rotor, options)
+    }
+
+    /// The simulator of a model already built, e.g. on a deflected reference
+    /// ([`crate::model::reference::model_about`]); `rotor` is its blade's.
+    pub fn from_model(model: FfrModel, rotor: &Rotor, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
+        if !(0.0..=1.0).contains(&options.rho_inf) {
+            return Err(DynamicsError::RhoInf(options.rho_inf));
+        }
+        if !(options.h_max.is_finite() && options.h_max > 0.0) {
+            return Err(DynamicsError::Step(options.h_max));
+        }
         if let DampingTerm::Unavailable(why) = &model.inv.damping {
             return Err(DynamicsError::Damping(why.clone()));
         }
@@ -118,11 +129,11 @@ impl Simulator {
                 if matches!(model.inv.damping, DampingTerm::LowRank(_)) {
                     return Err(DynamicsError::ModalDampingNodal);
                 }
-                let soft = SoftModes::nodal(&model, &steady_rotation(&blade.rotor, blade.rotor.nominal_speed), feedthrough, end)?;
+                let soft = SoftModes::nodal(&model, &steady_rotation(rotor, rotor.nominal_speed), feedthrough, end)?;
                 (Backend::Nodal(Core::new(&model.inv, n)?), nodal_map, soft)
             }
             Form::Modal { modes, reference_speed } => {
-                let reference = steady_rotation(&blade.rotor, reference_speed);
+                let reference = steady_rotation(rotor, reference_speed);
                 let reduced = Reduction::new(&model, &reference, modes)?;
                 let b = reduced.project_columns(model.aero.matrix(), n);
                 let core = Core::new(&reduced.inv, reduced.modes)?;

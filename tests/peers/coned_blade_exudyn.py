@@ -34,7 +34,7 @@ Cases
     frame, rot = log(R_HP^T R_tip)). Mean and harmonics by least squares: c + sum_k=1..3 (a_k cos
     k psi + b_k sin k psi) + free sinusoids at the blade's own frequencies (frequencies fitted
     jointly on all channels, so a residual free vibration does not leak into the 1/rev).
- T2 as T plus lift f_z(s) = frac * m Omega^2 (e + s cos beta) sin beta along the pitched root
+ T2 (started from its own static steady state with the lift) as T plus lift f_z(s) = frac * m Omega^2 (e + s cos beta) sin beta along the pitched root
     frame z, given at the FMU's aero stations (aero[i].s read from the FMU) and spread as the
     FMU does (linear between stations, constant outside); consistent nodal loads.
 Results: OUT/exudyn_*.json (cache), OUT/fmu_*.json, OUT/summary.md. --fmu-only re-runs only the
@@ -296,8 +296,8 @@ def node_state(mbs, nds):
     return P, R, C
 
 
-def steady(ne):
-    """case S: returns the outputs and the node state (positions, rotations, EP coordinates)"""
+def steady(ne, Fl=None):
+    """case S (Fl: nodal lift forces along the root-frame z, T2's start): returns the outputs and the node state (positions, rotations, EP coordinates)"""
     exu, U = exu_imports()
     SC = exu.SystemContainer(); mbs = SC.AddSystem()
     oG = mbs.AddObject(U.ObjectGround()); nds, _ = add_beam(mbs, U, ne)
@@ -319,6 +319,7 @@ def steady(ne):
         for k in range(ne):
             ra, rb = P[k] * [1, 1, 0], P[k + 1] * [1, 1, 0]
             F[k] += m * le * Om ** 2 * (ra / 3 + rb / 6); F[k + 1] += m * le * Om ** 2 * (ra / 6 + rb / 3)
+        if Fl is not None: F += np.outer(Fl, RC @ ez_)
         for k in range(ne + 1):
             M[k] = -(le if 0 < k < ne else le / 2) * np.cross(w, R[k] @ Jsec @ R[k].T @ w)
             mbs.SetLoadParameter(LF[k], 'loadVector', list(F[k])); mbs.SetLoadParameter(LT[k], 'loadVector', list(M[k]))
@@ -560,7 +561,8 @@ if not args.fmu_only:
     for case, fr in runs:
         for ne in args.ne_t:
             for h in args.h:
-                t, Y, info = rotor_run(ne, h, fr, states[ne], sst, sgnF, sgnM)
+                st = states[ne] if not fr else steady(ne, fr * nodal_line_load(ne, strip_load(sst)))[1]
+                t, Y, info = rotor_run(ne, h, fr, st, sst, sgnF, sgnM)
                 k = t >= info['t_rec'] - 1e-9
                 res = summarize(t[k] - t[k][0] + info['t_rec'], Y[k], wfree); res.update(info=info, ne=ne, h=h, lift=fr)
                 name = 'exudyn_%s_lift%g_ne%d_h%g.json' % (case, fr, ne, h)
