@@ -141,22 +141,43 @@ fn modes_and_campbell_warn_where_the_linearisation_does_not_hold() {
     let deck = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/bmodes_precone/precone_blade.bmi");
     // at 40 rpm the 10° precone without lift deflects the soft blade by several degrees and
     // a mode listed with damping ratio −1 (a divergence): both must be said
-    let out = bin().arg("modes").arg(&deck).args(["--rpm", "40"]).output().unwrap();
+    // about the undeformed blade (issue 24: about the deflected shape the divergence is gone)
+    let out = bin().arg("modes").arg(&deck).args(["--rpm", "40", "--reference", "undeformed"]).output().unwrap();
     assert!(out.status.success());
     let (table, err) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(table.contains("-1.00000"), "no divergent mode in the table:\n{table}");
-    assert!(err.contains("diverges") && err.contains("steady deflection is not small"), "stderr: {err}");
+    assert!(
+        err.contains("diverges") && err.contains("beyond what the linearisation about the undeformed blade vouches for"),
+        "stderr: {err}"
+    );
+    assert!(err.contains("--reference deflected"), "stderr: {err}");
     // at 10 rpm the deflection is small and every mode stable: nothing to say
     let out = bin().arg("modes").arg(&deck).args(["--rpm", "10"]).output().unwrap();
     assert!(out.status.success() && !String::from_utf8_lossy(&out.stderr).contains("warning"), "{}", String::from_utf8_lossy(&out.stderr));
     // the Campbell diagram names the speeds
     let csv = tmp("precone.csv");
-    let out = bin().arg("campbell").arg(&deck).args(["--rpm", "0:60:7", "--modes", "6", "--csv"]).arg(&csv).output().unwrap();
+    let out = bin()
+        .arg("campbell")
+        .arg(&deck)
+        .args(["--rpm", "0:60:7", "--modes", "6", "--reference", "undeformed", "--csv"])
+        .arg(&csv)
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         out.status.success() && err.contains("at 40.00 rpm") && err.contains("diverges") && !err.contains("at 10.00 rpm"),
         "stderr: {err}"
     );
+    // about the steady deflected shape (the default) no mode diverges up to 60 rpm and
+    // nothing is beyond the linearisation (issue 24)
+    let out = bin().arg("campbell").arg(&deck).args(["--rpm", "0:60:13", "--modes", "6", "--csv"]).arg(&csv).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !err.contains("warning"), "stderr: {err}");
+    let table = std::fs::read_to_string(&csv).unwrap();
+    for row in table.lines().skip(1) {
+        let damping: f64 = row.split(',').nth(5).unwrap().parse().unwrap();
+        assert!(damping > -1e-9, "deflected reference: an unstable mode {row}");
+    }
     // the embedded blade at nominal speed is fine
     let out = bin().arg("modes").output().unwrap();
     assert!(out.status.success() && !String::from_utf8_lossy(&out.stderr).contains("warning"), "{}", String::from_utf8_lossy(&out.stderr));

@@ -246,3 +246,22 @@ fn print_checks() {
         }
     }
 }
+
+#[test]
+fn print_default_gust() {
+    use ffr_blade::model::linearisation::LinearisationCheck;
+    let blade = load_blade(Path::new("src/io/default_blade.toml")).unwrap();
+    let motion = steady_rotation(&blade.rotor, 44.4);
+    let model = steady_reference(&blade, ModelOptions::default(), &motion, &[]).unwrap();
+    let ns = blade.aero.stations.len();
+    for f in [30.0, 100.0, 300.0] {
+        let mut l = vec![0.0; 6 * ns];
+        for j in 0..ns {
+            l[6 * j + 2] = f;
+        }
+        let q = steady_deflection(&model, &motion, Some(&model.aero.project(&l))).unwrap();
+        let c = LinearisationCheck::new(&model, &motion.omega, &q);
+        eprintln!("{f} N/m: {}", c.describe());
+    }
+    eprintln!("precone {}", blade.rotor.precone.to_degrees());
+}

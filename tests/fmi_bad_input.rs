@@ -1084,7 +1084,7 @@ fn unknown_vrs() -> Vec<(u32, &'static str)> {
         (VR_ROTOR_GRAVITY + 3, "one past rotor.gravity"),
         (VR_SHAFT_MOMENT + 3, "one past shaft.moment"),
         (VR_PROJECTION - 1, "gap before the parameters"),
-        (VR_AERO_FRAME + 1, "one past aero.frame"),
+        (VR_REFERENCE + 1, "one past structure.reference"),
         (VR_STATIONS - 1, "gap before aero.count"),
         (VR_STATIONS + 1, "one past aero.count"),
         (STATION_BASE - 1, "one before the station block"),
@@ -1558,7 +1558,7 @@ fn g_state_data() -> Vec<Case> {
         fix_checksum(&mut b);
         (format!("{desc} (checksum fixed)"), b)
     };
-    bad.push(fixed("version 5 (an unknown future version)", &|b| b[8..12].copy_from_slice(&5u32.to_le_bytes())));
+    bad.push(fixed("version 6 (an unknown future version)", &|b| b[8..12].copy_from_slice(&6u32.to_le_bytes())));
     bad.push(fixed("version 3 (before the aero-frame parameter)", &|b| b[8..12].copy_from_slice(&3u32.to_le_bytes())));
     bad.push(fixed("version 2 (before the rotor-mode inputs)", &|b| b[8..12].copy_from_slice(&2u32.to_le_bytes())));
     bad.push(fixed("GUID hash of another FMU", &|b| b[12] ^= 1));

@@ -48,12 +48,14 @@ fn outputs_equal_the_library_time_integration_bitwise() {
     set(&f, VR_HUB_OMEGA + 2, 44.4);
     set(&f, VR_HUB_GRAVITY + 2, -9.81);
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
-    // the FMU's default parameters: nodal, h_max 1 ms, ρ∞ 0.8, steady initial state
+    // the FMU's default parameters: nodal, h_max 1 ms, ρ∞ 0.8, steady initial state, the
+    // deflected reference under the initial inputs
     let opts = DynamicsOptions { initial: ffr_blade::sim::InitialState::Steady, ..DynamicsOptions::default() };
-    let mut sim = Simulator::new(&blade, opts).unwrap();
     let mut inputs = Inputs::new(ns, Default::default());
     inputs.motion.omega = Vector3::new(0.0, 0.0, 44.4);
     inputs.motion.gravity = Vector3::new(0.0, 0.0, -9.81);
+    let model = ffr_blade::model::reference::steady_reference(&blade, opts.model, &inputs.motion, &vec![0.0; 6 * ns]).unwrap();
+    let mut sim = Simulator::from_model(model, &blade.rotor, opts).unwrap();
     sim.initialize(0.0, &inputs).unwrap();
     let mut out = Outputs::new(ns);
     let (mut t, h) = (0.0, 0.0025);
@@ -555,7 +557,9 @@ fn gust_run(comm: f64, derivatives: bool) -> Vec<[f64; 3]> {
                 assert_eq!(unsafe { fmi2SetRealInputDerivatives(f.c, [vr, vr].as_ptr(), 2, orders.as_ptr(), values.as_ptr()) }, fmi2OK);
             }
         }
-        assert_eq!(unsafe { fmi2DoStep(f.c, t, comm, 0) }, fmi2OK);
+        // the 2 kN/m gust flaps the blade beyond the linearisation check's limits: one warning
+        let status = unsafe { fmi2DoStep(f.c, t, comm, 0) };
+        assert!(status == fmi2OK || status == fmi2Warning, "fmi2DoStep returned {status}");
         if (n + 1) % every == 0 {
             out.push([get(&f, VR_ROOT_FORCE + 2), get(&f, VR_ROOT_MOMENT + 2), get(&f, VR_TIP_DISP + 2)]);
         }
@@ -598,6 +602,9 @@ fn input_derivatives_make_a_long_communication_step_follow_a_smooth_gust() {
 /// An instance in Initialization Mode with `hub.frame` set.
 fn in_init(frame: i32) -> Fmu {
     let f = instantiate(&guid()).unwrap();
+    // root and rotor mode must agree to rounding: about the undeformed blade (two deflected
+    // references of inputs equal to rounding agree only to the Newton solve's 1e-9)
+    f.set_reference(2);
     unsafe {
         assert_eq!(fmi2SetInteger(f.c, &VR_HUB_FRAME, 1, &frame), fmi2OK);
         assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
@@ -608,11 +615,14 @@ fn in_init(frame: i32) -> Fmu {
 
 fn run_steps(f: &Fmu, steps: usize, load: impl Fn(usize) -> f64) -> Vec<Vec<f64>> {
     let (_, outputs) = inputs_and_outputs();
-    unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+    // about the undeformed blade the default blade at speed without lift is beyond the
+    // linearisation check: a warning at initialisation (issue 24)
+    let ok = |s: fmi2Status| assert!(s == fmi2OK || s == fmi2Warning, "status {s}");
+    unsafe { ok(fmi2ExitInitializationMode(f.c)) };
     let mut rows = vec![read_all(f, &outputs)];
     for n in 0..steps {
         assert_eq!(set(f, aero_force_z(7), load(n)), fmi2OK);
-        unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
+        unsafe { ok(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0)) };
         rows.push(read_all(f, &outputs));
     }
     rows
@@ -711,6 +721,9 @@ fn rotor_mode_gravity_on_a_horizontal_blade_at_rest_gives_its_weight_and_moment(
         unsafe {
             assert_eq!(fmi2SetInteger(f.c, &VR_HUB_FRAME, 1, &2), fmi2OK);
             assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+            // the rigid closed form is the undeformed blade's (about the sagged shape the moment is
+            // 0.1 % lower: its particles move inward by the droop's second order)
+            f.set_reference(2);
             assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
         }
         assert_eq!(set(&f, VR_ROTOR_GRAVITY + 2, -g), fmi2OK);
@@ -752,6 +765,9 @@ fn a_closed_aeroelastic_loop_diverges_in_torsion_where_the_closed_form_says() {
     let s_vr = |i: usize| STATION_BASE + STATION_STRIDE * i as u32 + OFF_AERO_S;
     let closed_loop = |ratio: f64, iterations: usize| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let f = instantiate_at(&guid, &format!("file://{}", dir.display())).unwrap();
+        // the closed form is the linear one: about the undeformed blade (about the deflected
+        // shape of the inputs the loop would solve the nonlinear equilibrium at every pass)
+        f.set_reference(2);
         unsafe {
             assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
             assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);

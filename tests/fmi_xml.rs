@@ -81,10 +81,10 @@ fn xml_and_value_reference_table_agree() {
         let (vars, outputs, initial, guid) = parse(&xml);
         assert_eq!(guid, "{guid}");
         // 12 hub inputs, 18 rotor-mode inputs, 12 fixed outputs, 6 shaft-frame root loads,
-        // the interface masses (2 × 36) and inertia-free loads (2 × 6), 10 parameters, the
+        // the interface masses (2 × 36) and inertia-free loads (2 × 6), 11 parameters, the
         // station count; per station force 3, moment 3, disp 3, vel 3, rot 3, s 1, offset 2 and
         // the shaft-frame position, velocity, chord and normal 3 each
-        assert_eq!(vars.len(), 12 + 18 + 12 + 6 + 84 + 10 + 1 + 30 * stations);
+        assert_eq!(vars.len(), 12 + 18 + 12 + 6 + 84 + 11 + 1 + 30 * stations);
         let mut seen = std::collections::HashSet::new();
         for v in &vars {
             assert!(seen.insert(v.vr), "value reference {} twice", v.vr);

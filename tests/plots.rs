@@ -226,7 +226,8 @@ fn campbell_diagram() {
 
 #[test]
 fn campbell_compare_shows_the_torsion_shift() {
-    let (_, texts) = campbell("campbell_compare", &["--compare"]);
+    // the paper's comparison, about the undeformed blade
+    let (_, texts) = campbell("campbell_compare", &["--compare", "--reference", "undeformed"]);
     campbell_labels("campbell_compare", &texts);
     assert!(!has(&texts, "S = complemented").is_empty() && !has(&texts, "S = translational").is_empty());
     // the second panel: the relative change of each mode, the torsion mode labelled in it

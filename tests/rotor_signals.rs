@@ -149,6 +149,8 @@ fn cyclic_pitch_of_the_cli_equals_the_fmu_fed_with_input_derivatives() {
     let fmu = FmuBlade { blade: blade.clone(), guid: String::new(), warnings: vec![] };
     let mut inst = Instance::with_blade("rotor", fmu, Box::new(|_, _, _| {}), false);
     inst.set_integer(&[VR_HUB_FRAME], &[2]).unwrap();
+    // the CLI's simulate runs the undeformed blade
+    inst.set_integer(&[VR_REFERENCE], &[2]).unwrap();
     inst.setup_experiment(0.0).unwrap();
     inst.enter_initialization().unwrap();
     let length = blade.length();

@@ -104,7 +104,8 @@ pub fn campbell_about(
     count: usize,
 ) -> Result<Campbell, ModalError> {
     if reference == Reference::Undeformed {
-        let model = model_about(blade, options, reference, &HubMotion::default(), loads).map_err(|e| ModalError::Reference(e.to_string()))?;
+        let model =
+            model_about(blade, options, reference, &HubMotion::default(), loads).map_err(|e| ModalError::Reference(e.to_string()))?;
         return campbell(&model, &blade.rotor, speeds, count);
     }
     let n = dofs::number(Mesh::new(blade).nodes.len(), blade.root).1;

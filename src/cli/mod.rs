@@ -274,7 +274,10 @@ fn warn_linearisation(fm: &FfrModel, external: Option<&[f64]>, rotor: &crate::mo
         if c.exceeded() {
             let about = if fm.reference.is_some() { "the deflected reference" } else { "the undeformed blade" };
             let hint = if fm.reference.is_some() { "" } else { "; linearise about the steady deflected shape with --reference deflected" };
-            eprintln!("warning: at {rpm:.2} rpm the steady deflection is beyond what the linearisation about {about} vouches for: {}{hint}", c.describe());
+            eprintln!(
+                "warning: at {rpm:.2} rpm the steady deflection is beyond what the linearisation about {about} vouches for: {}{hint}",
+                c.describe()
+            );
         }
     }
     warn_linearisation_modes(speed, unstable);

@@ -42,11 +42,15 @@ pub struct fmi2CallbackFunctions {
 const INSTANCE_MAGIC: u64 = 0x4646_5242_4c41_4445; // "FFRBLADE"
 const STATE_MAGIC: u64 = 0x4646_5253_5441_5445;
 
+/// `repr(C)`: the magic is the first word, so a foreign handle is read only that far (Rust's
+/// own layout may put it after the instance, beyond the end of whatever the handle points to).
+#[repr(C)]
 struct Boxed {
     magic: u64,
     inst: Instance,
 }
 
+#[repr(C)]
 struct StateBox {
     magic: u64,
     bytes: Vec<u8>,

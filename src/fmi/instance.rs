@@ -11,12 +11,14 @@ use super::log::Logger;
 use super::params::{FmuParams, Value};
 use super::status::{Failure, State, Status};
 use super::variables::{resolve, Access, Resolved, Slot};
-use crate::model::Damping;
+use crate::model::reference::{steady_reference, Reference};
+use crate::model::{Damping, FfrModel};
 use crate::sim::coupling::InterfaceOutputs;
 use crate::sim::rotor::{self, pitch_in_range, taylor, HubFrame, RotorInputs, ShaftOutputs};
 use crate::sim::{DynamicsError, Inputs, Outputs, Simulator};
 
 mod coupling;
+mod linear;
 mod saved;
 
 type R<T> = Result<T, Failure>;
@@ -64,6 +66,10 @@ pub struct Instance {
     pub sim: Option<Simulator>,
     sim_params: Option<FmuParams>,
     sim_initialised: bool,
+    /// The simulator's inputs the deflected reference was solved at (None: undeformed).
+    sim_reference: Option<Inputs>,
+    /// The linearisation check is beyond its limits (warned once per crossing).
+    lin_warned: bool,
 }
 
 impl Instance {
@@ -109,6 +115,8 @@ impl Instance {
             sim: None,
             sim_params: None,
             sim_initialised: false,
+            sim_reference: None,
+            lin_warned: false,
             fmu,
         };
         inst.debug(&format!("instantiated {} ({} aero stations, GUID {})", inst.fmu.blade.name, ns, inst.fmu.guid));
@@ -158,16 +166,23 @@ impl Instance {
         Ok(())
     }
 
-    /// A simulator of this FMU's blade for `params` (the instance is not touched).
-    fn build_sim(&self, params: &FmuParams) -> R<Simulator> {
+    /// A simulator of this FMU's blade for `params`, linearised about the steady deflected
+    /// shape under the simulator inputs `reference` where given (the instance is not touched).
+    fn build_sim(&self, params: &FmuParams, reference: Option<&Inputs>) -> R<Simulator> {
         let mut blade = self.fmu.blade.clone();
         blade.damping = match blade.damping {
             Damping::None => Damping::None,
             Damping::StiffnessProportional { beta } => Damping::StiffnessProportional { beta: beta * params.damping_scale },
             Damping::Modal { ratio } => Damping::Modal { ratio: ratio * params.damping_scale },
         };
-        Simulator::new(&blade, params.options(blade.rotor.nominal_speed))
-            .map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
+        let options = params.options(blade.rotor.nominal_speed);
+        let model = match reference {
+            None => FfrModel::new(&blade, options.model),
+            Some(u) => steady_reference(&blade, options.model, &u.motion, &u.packed_loads().collect::<Vec<_>>()).map_err(|e| {
+                Failure::error(format!("cannot set up the blade model: structure.reference = 1 (deflected) under the initial inputs: {e}"))
+            })?,
+        };
+        Simulator::from_model(model, &blade.rotor, options).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
     }
 
     /// The simulator's inputs now: the input variables, with the root motion derived from
@@ -200,10 +215,14 @@ impl Instance {
     /// current inputs while in initialisation.
     fn ensure_sim(&mut self) -> R<()> {
         self.params.consistent().map_err(Failure::error)?;
-        if self.sim.is_none() || self.sim_params != Some(self.params) {
-            let sim = self.build_sim(&self.params)?;
+        // a deflected reference is solved at the inputs the initial state is computed with
+        let reference = (self.params.reference == Reference::Deflected).then(|| self.sim_inputs());
+        let moved = !self.sim_initialised && reference != self.sim_reference;
+        if self.sim.is_none() || self.sim_params != Some(self.params) || moved {
+            let sim = self.build_sim(&self.params, reference.as_ref())?;
             self.sim = Some(sim);
             self.sim_params = Some(self.params);
+            self.sim_reference = reference;
             self.sim_initialised = false;
         }
         if !self.sim_initialised {
@@ -225,11 +244,13 @@ impl Instance {
         self.ensure_sim()?;
         self.state = State::StepComplete;
         self.debug(&format!(
-            "initialised at t = {} s ({} coordinates)",
+            "initialised at t = {} s ({} coordinates, reference {})",
             self.time,
-            self.sim.as_ref().map(|s| s.coordinates()).unwrap_or(0)
+            self.sim.as_ref().map(|s| s.coordinates()).unwrap_or(0),
+            self.params.reference
         ));
-        Ok(())
+        self.lin_warned = false;
+        self.check_linearisation(false)
     }
 
     pub fn terminate(&mut self) -> R<()> {
@@ -243,6 +264,8 @@ impl Instance {
         self.inputs = Inputs::new(ns, Default::default());
         self.sim = None;
         self.sim_params = None;
+        self.sim_reference = None;
+        self.lin_warned = false;
         self.sim_initialised = false;
         self.outputs_valid = false;
         self.clear_derivatives();
@@ -532,7 +555,7 @@ impl Instance {
                 }
                 self.fed_through = false;
                 self.clear_derivatives();
-                Ok(())
+                self.check_linearisation(true)
             }
             Err(e @ (DynamicsError::Diverged { .. } | DynamicsError::Singular(_))) => {
                 self.state = State::StepFailed;

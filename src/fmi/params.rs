@@ -4,6 +4,7 @@
 //! modelDescription/variables.toml (`Param`, `PARAMS`, the [`Choice`] tables, by build.rs).
 
 use super::variables::{Access, Choice, Param, PARAMS};
+use crate::model::reference::Reference;
 use crate::model::{GeometricStiffness, ModelOptions, Projection};
 use crate::sim::rotor::{AeroFrame, HubFrame};
 use crate::sim::{DynamicsOptions, Form, InitialState};
@@ -42,6 +43,8 @@ pub struct FmuParams {
     pub hub_frame: HubFrame,
     /// `aero.frame`: the components of the station loads.
     pub aero_frame: AeroFrame,
+    /// `structure.reference`: what the blade is linearised about.
+    pub reference: Reference,
 }
 
 impl Default for FmuParams {
@@ -57,6 +60,7 @@ impl Default for FmuParams {
             geometric_stiffness: GeometricStiffness::Full,
             hub_frame: HubFrame::Root,
             aero_frame: AeroFrame::Root,
+            reference: Reference::Deflected,
         }
     }
 }
@@ -80,6 +84,7 @@ impl FmuParams {
             Param::GeometricStiffness => Value::Integer(self.geometric_stiffness.code()),
             Param::HubFrame => Value::Integer(self.hub_frame.code()),
             Param::AeroFrame => Value::Integer(self.aero_frame.code()),
+            Param::Reference => Value::Integer(self.reference.code()),
         }
     }
 
@@ -105,6 +110,7 @@ impl FmuParams {
             (Param::GeometricStiffness, Value::Integer(c)) => self.geometric_stiffness = choice(name, c)?,
             (Param::HubFrame, Value::Integer(c)) => self.hub_frame = choice(name, c)?,
             (Param::AeroFrame, Value::Integer(c)) => self.aero_frame = choice(name, c)?,
+            (Param::Reference, Value::Integer(c)) => self.reference = choice(name, c)?,
             // the upper bound (the model's DOF count) is checked when the model is built
             (Param::Modes, Value::Integer(c)) => {
                 range(c >= 1, "must be at least 1", c.to_string())?;

@@ -4,12 +4,13 @@
 //! magic "FFRBLADE" | version u32 | GUID hash u64 | stations u32 | params | state u8
 //! | start time f64 | time f64 | inputs (12 + 6N packed, then the 18 rotor-mode inputs) f64
 //! | has-sim u8 | m u32 | x, v, a (m f64 each)
+//! | has-reference u8 | the simulator inputs the deflected reference was solved at (12 + 6N f64)
 //! | FNV-1a checksum u64 of everything before
 //! ```
 //! The parameters are those of variables.toml in declaration order (`PARAMS`), each by its
 //! type: Real f64, a choice parameter's code u8, another Integer u32, Boolean u8 (the
 //! geometric-stiffness code since version 2, the hub-frame code since 3, the aero-frame code
-//! since 4). Truncated, corrupt or foreign bytes are refused with a message, never applied. The bytes
+//! since 4, the reference code and inputs since 5). Truncated, corrupt or foreign bytes are refused with a message, never applied. The bytes
 //! encode a [`Snapshot`]; what the instance makes of one is the instance's business.
 
 use super::config::fnv1a;
@@ -19,7 +20,7 @@ use super::variables::{Access, PARAMS};
 use crate::sim::rotor::{RotorInputs, ROTOR_INPUTS};
 
 const MAGIC: &[u8; 8] = b"FFRBLADE";
-const VERSION: u32 = 4;
+const VERSION: u32 = 5;
 const SEED: u64 = 0xcbf2_9ce4_8422_2325;
 
 /// What the state bytes hold: an instance's parameters, state, times, inputs (packed) and
@@ -35,6 +36,8 @@ pub struct Snapshot {
     pub inputs: Vec<f64>,
     pub rotor: RotorInputs,
     pub sim: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+    /// The packed simulator inputs a deflected reference was solved at.
+    pub reference: Option<Vec<f64>>,
 }
 
 fn guid_hash(guid: &str) -> u64 {
@@ -78,6 +81,15 @@ pub fn encode(snap: &Snapshot, guid: &str) -> Vec<u8> {
                 for y in part {
                     b.extend_from_slice(&y.to_le_bytes());
                 }
+            }
+        }
+    }
+    match &snap.reference {
+        None => b.push(0),
+        Some(u) => {
+            b.push(1);
+            for y in u {
+                b.extend_from_slice(&y.to_le_bytes());
             }
         }
     }
@@ -191,8 +203,13 @@ pub fn decode(bytes: &[u8], guid: &str, stations: usize, input_count: usize) -> 
         }
         x => return Err(format!("FMU state: bad simulator flag {x}")),
     };
+    let reference = match r.u8()? {
+        0 => None,
+        1 => Some(r.f64s(input_count)?),
+        x => return Err(format!("FMU state: bad reference flag {x}")),
+    };
     if r.pos != body.len() {
         return Err(String::from("FMU state has trailing bytes"));
     }
-    Ok(Snapshot { stations: ns, params, state, start_time, time, inputs, rotor, sim })
+    Ok(Snapshot { stations: ns, params, state, start_time, time, inputs, rotor, sim, reference })
 }

@@ -86,6 +86,10 @@ impl Failure {
         };
         Failure { status: Status::Error, escalation: Escalation::KeepState, message }
     }
+    /// fmi2Warning: the call did what it was asked, and the log line says what to look at.
+    pub fn warning(m: impl Into<String>) -> Failure {
+        Failure { status: Status::Warning, escalation: Escalation::KeepState, message: m.into() }
+    }
     /// fmi2Discard: the request could not be served, the instance is as it was.
     pub fn discard(m: impl Into<String>) -> Failure {
         Failure { status: Status::Discard, escalation: Escalation::KeepState, message: m.into() }

@@ -47,6 +47,8 @@ pub struct ReferenceShape {
     pub stations: Vec<(Vector3<f64>, Matrix3<f64>)>,
     /// The undeformed load point and section axes of each aero station.
     pub undeformed_stations: Vec<super::loads::StationFrame>,
+    /// The undeformed positions of the nodes.
+    pub undeformed_nodes: Vec<Vector3<f64>>,
     /// Newton iterations the steady solve took and its final relative residual.
     pub iterations: usize,
     pub residual: f64,

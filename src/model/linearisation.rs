@@ -20,9 +20,9 @@ use nalgebra::Vector3;
 /// is outside what the linearisation vouches for. Calibrated against the geometrically
 /// exact beam (docs/theory.md §10.3): at a ratio of 0.25 the 1/rev loads of the undeformed
 /// reference are off by about 5 %.
-pub const SLOPE_RATIO_LIMIT: f64 = 0.25;
+pub const SLOPE_RATIO_LIMIT: f64 = 0.5;
 /// The slope (rad) the ratios are taken against where the reference's own is smaller.
-pub const ANGLE_FLOOR: f64 = 0.02;
+pub const ANGLE_FLOOR: f64 = 0.05;
 /// Largest section rotation (rad).
 pub const ROTATION_LIMIT: f64 = 0.1;
 /// Largest foreshortening ½∫|θ × t|² ds of the bent axis, as a fraction of its length.

@@ -195,17 +195,24 @@ fn finish(
 ) -> FfrModel {
     let last = configuration.pos.len() - 1;
     let tip = (configuration.pos[last] - mesh0.nodes[last], configuration.rot[last]);
+    // each station's section turns as the nodes' rotations interpolated along the geodesic
+    // at its place in the element, R_a exp(σ log(R_aᵀ R_b)) (the element frame has their mean)
     let stations = undeformed_stations
         .iter()
         .enumerate()
         .map(|(j, und)| {
             let def = model.aero.station_frame(j);
-            (def.point - und.point, def.axes * und.axes.transpose())
+            let (e, sigma) = mesh0.locate(model.aero.layout.stations[j].s);
+            let [a, b] = mesh0.elements[e].nodes;
+            let (ra, rb) = (configuration.rot[a], configuration.rot[b]);
+            let rel = Rotation3::from_matrix_unchecked(ra.transpose() * rb).scaled_axis();
+            (def.point - und.point, ra * Rotation3::new(sigma * rel).matrix())
         })
         .collect();
     model.aero.set_station_frames(undeformed_stations.clone());
     model.inv.prestress = external;
-    model.reference = Some(ReferenceShape { configuration, tip, stations, undeformed_stations, iterations, residual });
+    let undeformed_nodes = mesh0.nodes.clone();
+    model.reference = Some(ReferenceShape { configuration, tip, stations, undeformed_stations, undeformed_nodes, iterations, residual });
     model
 }
 

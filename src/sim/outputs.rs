@@ -12,9 +12,9 @@
 use super::signals::{Outputs, StationLoads};
 use crate::linalg::{dot, project_rows};
 use crate::model::hub::N_FIELD_BASIS;
+use crate::model::reference::compose;
 use crate::model::resultants::InertialMaps;
 use crate::model::{FfrModel, HubMotion};
-use crate::model::reference::compose;
 use nalgebra::{Matrix3, Vector3};
 
 #[derive(Clone, Debug)]

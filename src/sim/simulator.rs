@@ -20,6 +20,7 @@ use super::signals::{Inputs, Outputs};
 use super::soft::SoftModes;
 use crate::linalg::{Band, BandLu, Dense, DenseLu};
 use crate::model::invariants::DampingTerm;
+use crate::model::linearisation::LinearisationCheck;
 use crate::model::{steady_rotation, Blade, FfrModel, HubMotion, Rotor};
 use nalgebra::Vector3;
 
@@ -93,6 +94,13 @@ pub struct Simulator {
     /// false: to be taken from the current inputs.
     end_inputs: Inputs,
     end_valid: bool,
+    /// The shaft axis in the root frame (the rotor plane's normal, for the linearisation
+    /// check) and the nodal deformation of a modal state, its work vector.
+    axis: Vector3<f64>,
+    q_nodal: Vec<f64>,
+    /// The integrator coordinates of the undeformed blade about a deflected reference (the
+    /// state "at rest"); empty about the undeformed blade (zero).
+    rest: Vec<f64>,
 }
 
 impl Simulator {
@@ -146,6 +154,17 @@ impl Simulator {
             Backend::Nodal(c) => c.m,
             Backend::Modal { core, .. } => core.m,
         };
+        let rest = match (&model.reference, &backend) {
+            (None, _) => Vec::new(),
+            (Some(r), Backend::Nodal(_)) => undeformed_coordinates(&model, r),
+            (Some(r), Backend::Modal { reduced, .. }) => {
+                // the M-orthogonal projection on the (M-orthonormal) basis: η = Φᵀ M q
+                let q = undeformed_coordinates(&model, r);
+                let mut mq = vec![0.0; n];
+                model.inv.mass.mul_vec(&q, &mut mq);
+                (0..reduced.modes).map(|j| crate::linalg::dot(&reduced.phi[j * n..(j + 1) * n], &mq)).collect()
+            }
+        };
         Ok(Simulator {
             params: AlphaCoefficients::new(options.rho_inf),
             backend,
@@ -162,6 +181,9 @@ impl Simulator {
             soft,
             end_inputs: Inputs::new(ns, HubMotion::default()),
             end_valid: false,
+            axis: steady_rotation(rotor, 1.0).omega,
+            q_nodal: vec![0.0; n],
+            rest,
             model,
             options,
         })
@@ -213,8 +235,12 @@ impl Simulator {
         self.factored = None;
         self.assemble(inputs);
         let steady = self.options.initial == InitialState::Steady;
+        let rest = &self.rest;
         with_form!(self, core, _inv, _b => {
             core.state.x.iter_mut().for_each(|x| *x = 0.0);
+            if !steady && !rest.is_empty() {
+                core.state.x.copy_from_slice(rest);
+            }
             core.state.v.iter_mut().for_each(|x| *x = 0.0);
             if steady {
                 core.steady()?;
@@ -309,6 +335,22 @@ impl Simulator {
             Backend::Modal { core, .. } => &core.state,
         };
         (&s.x, &s.v, &s.a)
+    }
+
+    /// The linearisation check of the current deformation about the model's reference
+    /// ([`LinearisationCheck`]); allocates nothing.
+    pub fn linearisation_check(&mut self) -> LinearisationCheck {
+        match &self.backend {
+            Backend::Nodal(c) => LinearisationCheck::new(&self.model, &self.axis, &c.state.x),
+            Backend::Modal { core, reduced, .. } => {
+                let n = self.model.n;
+                self.q_nodal.iter_mut().for_each(|q| *q = 0.0);
+                for (j, eta) in core.state.x.iter().enumerate() {
+                    self.q_nodal.iter_mut().zip(&reduced.phi[j * n..(j + 1) * n]).for_each(|(q, p)| *q += eta * p);
+                }
+                LinearisationCheck::new(&self.model, &self.axis, &self.q_nodal)
+            }
+        }
     }
 
     /// Restores an integrator state (x, v, a) and the time; inputs are those of the last
@@ -448,4 +490,24 @@ impl Simulator {
         self.zero_loads = zero;
         m
     }
+}
+
+/// The coordinates of the undeformed blade about the deflected reference `r`, to first order:
+/// at each node the displacement X − x_ref and the rotation −log R_ref.
+fn undeformed_coordinates(model: &FfrModel, r: &crate::model::configuration::ReferenceShape) -> Vec<f64> {
+    let undeformed = &r.undeformed_nodes;
+    let mut q = vec![0.0; model.n];
+    for (k, (x, rot)) in r.configuration.pos.iter().zip(&r.configuration.rot).enumerate() {
+        let u = undeformed[k] - x;
+        let th = -nalgebra::Rotation3::from_matrix_unchecked(*rot).scaled_axis();
+        for d in 0..3 {
+            if let Some(i) = model.dof[6 * k + d] {
+                q[i] = u[d];
+            }
+            if let Some(i) = model.dof[6 * k + 3 + d] {
+                q[i] = th[d];
+            }
+        }
+    }
+    q
 }

@@ -5,6 +5,7 @@
 
 use ffr_blade::fmi::config;
 use ffr_blade::fmi::ffi::*;
+use ffr_blade::fmi::variables::VR_REFERENCE;
 use std::collections::BTreeMap;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -143,6 +144,11 @@ impl Fmu {
             )
         };
         (!c.is_null()).then_some(Fmu { c, name: name.to_string(), logging, _cb: cb })
+    }
+
+    /// Sets `structure.reference` (1 deflected, the FMU's default; 2 undeformed).
+    pub fn set_reference(&self, code: i32) {
+        assert_eq!(unsafe { fmi2SetInteger(self.c, &VR_REFERENCE, 1, &code) }, fmi2OK);
     }
 
     /// The embedded default blade, recording logger, a unique name with `prefix`.

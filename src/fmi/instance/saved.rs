@@ -4,8 +4,9 @@
 use super::{Instance, R};
 use crate::fmi::state::{self, Snapshot};
 use crate::fmi::status::Failure;
+use crate::model::reference::Reference;
 use crate::sim::rotor::pitch_in_range;
-use crate::sim::{DynamicsError, Simulator};
+use crate::sim::{DynamicsError, Inputs, Simulator};
 
 impl Instance {
     /// What the state bytes hold of this instance.
@@ -22,6 +23,11 @@ impl Instance {
             time: self.time,
             inputs: (0..self.inputs.len()).map(|i| self.inputs.get(i).unwrap_or(0.0)).collect(),
             rotor: self.rotor,
+            reference: self
+                .sim_reference
+                .as_ref()
+                .filter(|_| sim.is_some())
+                .map(|u| (0..u.len()).map(|i| u.get(i).unwrap_or(0.0)).collect()),
             sim,
         }
     }
@@ -50,11 +56,23 @@ impl Instance {
         if !rotor.is_finite() || !pitch_in_range(&self.fmu.blade.rotor, rotor.pitch) {
             return Err(Failure::error("the state's rotor inputs are not finite or its pitch is beyond ±90°"));
         }
-        // Some(None): keep the current simulator (same parameters); Some(Some(new)): replace it
+        // the deflected reference the state was integrated about
+        let reference = s.reference.as_ref().map(|packed| {
+            let mut u = Inputs::new(self.stations(), Default::default());
+            for (i, x) in packed.iter().enumerate() {
+                u.set(i, *x);
+            }
+            u
+        });
+        if (s.params.reference == Reference::Deflected) != reference.is_some() && s.sim.is_some() {
+            return Err(Failure::error("the state's reference configuration does not match its structure.reference"));
+        }
+        // Some(None): keep the current simulator (same parameters and reference); Some(Some(new)): replace it
         let replacement: Option<Option<Simulator>> = match &s.sim {
             None => None,
             Some((x, v, a)) => {
-                let built = if self.sim.is_some() && self.sim_params == Some(s.params) { None } else { Some(self.build_sim(&s.params)?) };
+                let same = self.sim.is_some() && self.sim_params == Some(s.params) && self.sim_reference == reference;
+                let built = if same { None } else { Some(self.build_sim(&s.params, reference.as_ref())?) };
                 let sim = built.as_ref().or(self.sim.as_ref()).ok_or_else(|| Failure::error("no simulator"))?;
                 sim.check_state(s.time, x, v, a).map_err(|e| {
                     Failure::error(format!("the state does not fit this instance's model of {} coordinates: {e}", sim.coordinates()))
@@ -77,6 +95,7 @@ impl Instance {
                 if let Some(sim) = built {
                     self.sim = Some(sim);
                     self.sim_params = Some(self.params);
+                    self.sim_reference = reference;
                 }
                 let held = self.sim_inputs();
                 if let Some(sim) = self.sim.as_mut() {
@@ -89,6 +108,7 @@ impl Instance {
             _ => {
                 self.sim = None;
                 self.sim_params = None;
+                self.sim_reference = None;
                 self.sim_initialised = false;
             }
         }
