@@ -16,6 +16,7 @@ use ffr_blade::analysis::modal::{modes_at, ModeKind};
 use ffr_blade::analysis::statics::steady_deflection;
 use ffr_blade::io::load_blade;
 use ffr_blade::model::reference::steady_reference;
+use ffr_blade::model::linearisation::LinearisationCheck;
 use ffr_blade::model::resultants::InertialMaps;
 use ffr_blade::model::*;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -227,41 +228,109 @@ fn hinged_blade_flaps_about_its_steady_cone() {
     assert!(rel(undeformed, exact) > 5e-3, "the undeformed reference should be off: {undeformed} vs {exact}");
 }
 
+/// Exudyn 1.13.6 (ObjectBeamGeometricallyExact, 40/80 elements extrapolated;
+/// tests/peers/coned_blade_exudyn.py cases S and M, 2026-12-20): the static state of the
+/// fixture and its rotating-frame frequencies linearised about it.
+const EXUDYN_TIP_MM: [f64; 2] = [-6.0239, -242.549];
+const EXUDYN_ROOT_MOMENT: f64 = 4351.61;
+/// flap 1, lag 1, flap 2, flap 3 (Hz; linearised, ≤ 0.3 % mesh uncertainty); torsion 1 from
+/// Exudyn's time domain, 24.92–25.14 Hz (its linearisation, 24.73 Hz, is known to be low)
+const EXUDYN_MODES: [(ModeKind, usize, f64); 4] = [(ModeKind::Flap, 1, 7.1078), (ModeKind::Lag, 1, 10.2885), (ModeKind::Flap, 2, 18.5703), (ModeKind::Flap, 3, 35.1878)];
+
 #[test]
-fn print_checks() {
-    use ffr_blade::model::linearisation::LinearisationCheck;
-    let mut paths: Vec<_> = std::fs::read_dir("tests/fixtures").unwrap().map(|f| f.unwrap().path()).collect();
-    for d in ["tests/fixtures/bmodes", "tests/fixtures/bmodes_precone", "tests/fixtures/bmodes_tip_mass", "tests/fixtures/bmodes_signs"] {
-        paths.extend(std::fs::read_dir(d).unwrap().map(|f| f.unwrap().path()));
+fn static_state_and_modes_about_it_match_the_geometrically_exact_beam() {
+    let blade = coned();
+    let motion = steady_rotation(&blade.rotor, blade.rotor.nominal_speed);
+    let model = steady_reference(&blade, ModelOptions::default(), &motion, &[]).unwrap();
+    let tip = model.reference.as_ref().unwrap().tip.0 * 1e3;
+    let exu = Vector3::new(EXUDYN_TIP_MM[0], 0.0, EXUDYN_TIP_MM[1]);
+    assert!((tip - exu).norm() < 0.01 * exu.norm(), "tip {tip:?} mm, Exudyn {exu:?}");
+    let (_, moment) = steady_root_loads(&model, &motion);
+    assert!(rel(moment.y, EXUDYN_ROOT_MOMENT) < 0.01, "root flap moment {} vs {EXUDYN_ROOT_MOMENT}", moment.y);
+    let modes = modes_at(&model, &motion, 8).unwrap();
+    let nth = |kind: ModeKind, k: usize| modes.iter().filter(|m| m.kind == kind).nth(k - 1).unwrap().frequency_hz;
+    for (kind, k, f) in EXUDYN_MODES {
+        let ours = nth(kind, k);
+        eprintln!("{kind:?} {k}: {ours:.4} Hz, Exudyn {f:.4}");
+        assert!(rel(ours, f) < 0.01, "{kind:?} {k}: {ours} Hz vs Exudyn {f}");
     }
-    paths.push("src/io/default_blade.toml".into());
-    for p in paths {
-        if p.extension().map(|e| e == "toml" || e == "bmi").unwrap_or(false) {
-            let Ok(blade) = load_blade(&p) else { continue };
-            let motion = steady_rotation(&blade.rotor, blade.rotor.nominal_speed);
-            let model = FfrModel::new(&blade, ModelOptions::default());
-            let Some(q) = steady_deflection(&model, &motion, None) else { continue };
-            let c = LinearisationCheck::new(&model, &motion.omega, &q);
-            eprintln!("{}: {} {}", p.display(), c.exceeded(), c.describe());
-        }
+    let torsion = nth(ModeKind::Torsion, 1);
+    assert!((24.92 * 0.99..=25.14 * 1.01).contains(&torsion), "torsion 1 {torsion} Hz");
+}
+
+/// The balancing lift f_z(s) = m Ω² (e + s cos β_p) sin β_p (root frame) at the stations.
+fn balancing_lift(blade: &Blade, fraction: f64) -> Vec<f64> {
+    let (sec, r) = (&blade.stations[0].section, &blade.rotor);
+    let w2 = r.nominal_speed * r.nominal_speed;
+    let mut l = vec![0.0; 6 * blade.aero.stations.len()];
+    for (j, st) in blade.aero.stations.iter().enumerate() {
+        l[6 * j + 2] = fraction * sec.mass * w2 * (r.hub_radius + st.s * r.precone.cos()) * r.precone.sin();
     }
+    l
 }
 
 #[test]
-fn print_default_gust() {
-    use ffr_blade::model::linearisation::LinearisationCheck;
-    let blade = load_blade(Path::new("src/io/default_blade.toml")).unwrap();
-    let motion = steady_rotation(&blade.rotor, 44.4);
-    let model = steady_reference(&blade, ModelOptions::default(), &motion, &[]).unwrap();
-    let ns = blade.aero.stations.len();
-    for f in [30.0, 100.0, 300.0] {
-        let mut l = vec![0.0; 6 * ns];
-        for j in 0..ns {
-            l[6 * j + 2] = f;
-        }
-        let q = steady_deflection(&model, &motion, Some(&model.aero.project(&l))).unwrap();
-        let c = LinearisationCheck::new(&model, &motion.omega, &q);
-        eprintln!("{f} N/m: {}", c.describe());
+fn the_check_fires_without_lift_and_is_quiet_with_the_balancing_lift() {
+    let blade = coned();
+    let motion = steady_rotation(&blade.rotor, blade.rotor.nominal_speed);
+    let model = FfrModel::new(&blade, ModelOptions::default());
+    let check = |loads: &[f64]| {
+        let q = steady_deflection(&model, &motion, Some(&model.aero.project(loads))).unwrap();
+        LinearisationCheck::new(&model, &motion.omega, &q)
+    };
+    let none = check(&balancing_lift(&blade, 0.0));
+    assert!(none.exceeded() && (none.flap_ratio - 1.0).abs() < 0.05, "no lift: {}", none.describe());
+    let balanced = check(&balancing_lift(&blade, 1.0));
+    assert!(!balanced.exceeded() && balanced.flap_ratio < 0.05, "balancing lift: {}", balanced.describe());
+    // about the deflected reference the no-lift state is the reference itself
+    let deflected = steady_reference(&blade, ModelOptions::default(), &motion, &[]).unwrap();
+    let q = steady_deflection(&deflected, &motion, None).unwrap();
+    assert!(!LinearisationCheck::new(&deflected, &motion.omega, &q).exceeded());
+}
+
+#[test]
+fn the_check_is_quiet_on_the_validation_cases() {
+    // every fixture blade and reference deck at its nominal speed about the undeformed blade,
+    // except those made to be coned without lift (the warning is theirs to give: this one,
+    // the Wright deck at 10° and the free-shaft blade, 2° flattened by 0.7 × the floor)
+    let coned_without_lift = ["coned_no_lift.toml", "precone_blade.bmi", "free_shaft.toml"];
+    let mut paths: Vec<std::path::PathBuf> = std::fs::read_dir("tests/fixtures").unwrap().map(|f| f.unwrap().path()).collect();
+    for d in ["tests/fixtures/bmodes", "tests/fixtures/bmodes_tip_mass"] {
+        paths.extend(std::fs::read_dir(d).unwrap().map(|f| f.unwrap().path()));
     }
-    eprintln!("precone {}", blade.rotor.precone.to_degrees());
+    let mut checked = 0;
+    for p in paths {
+        let name = p.file_name().unwrap().to_string_lossy().to_string();
+        if !(name.ends_with(".toml") || name.ends_with(".bmi")) || coned_without_lift.contains(&name.as_str()) {
+            continue;
+        }
+        let Ok(blade) = load_blade(&p) else { continue };
+        let motion = steady_rotation(&blade.rotor, blade.rotor.nominal_speed);
+        let model = FfrModel::new(&blade, ModelOptions::default());
+        let Some(q) = steady_deflection(&model, &motion, None) else { continue };
+        let c = LinearisationCheck::new(&model, &motion.omega, &q);
+        assert!(!c.exceeded(), "{name}: {}", c.describe());
+        checked += 1;
+    }
+    assert!(checked >= 8, "{checked} cases checked");
+}
+
+#[test]
+fn straight_blades_are_unchanged_by_the_deflected_reference() {
+    // no cone, no sweep: the deflected reference is the stretched blade (axial only)
+    let u = Uniform { length: 5.0, mass: 10.0, ei_flap: 3e4, ei_lag: 1.9e6, gj: 2.4e4, ea: 1e10, m_xixi: 0.1, m_etaeta: 2e-3, elements: 20 };
+    let blade = uniform_blade(&u);
+    let motion = steady_rotation(&blade.rotor, 40.0);
+    let a = modes_at(&FfrModel::new(&blade, ModelOptions::default()), &motion, 6).unwrap();
+    let model = steady_reference(&blade, ModelOptions::default(), &motion, &[]).unwrap();
+    let b = modes_at(&model, &motion, 6).unwrap();
+    // the frequencies move by the order of the axial strain at the root, N/EA, the stretch
+    // that moves the mass outward (the one geometry change of a straight blade)
+    let (force, _) = steady_root_loads(&model, &motion);
+    let strain = force.norm() / u.ea;
+    for (x, y) in a.iter().zip(&b) {
+        assert!(rel(x.frequency_hz, y.frequency_hz) < 2.0 * strain, "{} vs {} Hz (strain {strain:e})", x.frequency_hz, y.frequency_hz);
+    }
+    let tip = model.reference.as_ref().unwrap().tip.0;
+    assert!(tip.y.abs() < 1e-12 && tip.z.abs() < 1e-12 && tip.x > 0.0 && tip.x < strain * u.length, "tip {tip:?}");
 }

@@ -67,9 +67,11 @@ class Blade:
         return repr(self._b)
 
     def modes(self, rpm: Optional[float] = None, n: int = 10, inertial_loads: str = "complemented",
-              geometric_stiffness: str = "full", elements: Optional[int] = None) -> dict:
+              geometric_stiffness: str = "full", elements: Optional[int] = None,
+              reference: str = "deflected") -> dict:
         """The first `n` modes at rotor speed `rpm` (default: the blade's nominal speed),
-        linearised about the steady deflection.
+        linearised about `reference`: "deflected" (the steady deflected shape under the
+        centrifugal load, solved geometrically nonlinear; the default) or "undeformed".
 
         Returns a dict of numpy arrays: `frequency_hz` (damped, Hz), `natural_hz`,
         `damping_ratio`, `labels` (list of "flap 1", "torsion 1", ...), `fractions` (n x 4:
@@ -79,7 +81,7 @@ class Blade:
         "translational"; `geometric_stiffness`: "full" or "axial"; `elements`: override the
         blade file's element count.
         """
-        return self._b._modes(_speed(self, rpm), int(n), inertial_loads, geometric_stiffness, elements)
+        return self._b._modes(_speed(self, rpm), int(n), inertial_loads, geometric_stiffness, elements, reference)
 
     def package_fmu(self, path: Union[str, os.PathLike], stations: Optional[int] = None,
                     binary: Optional[Union[str, os.PathLike]] = None) -> str:
@@ -103,9 +105,10 @@ def _fmu_binary() -> str:
 
 def campbell(blade: Blade, rpm: Union[Sequence[float], np.ndarray], modes: int = 10,
              inertial_loads: str = "complemented", geometric_stiffness: str = "full",
-             elements: Optional[int] = None) -> dict:
+             elements: Optional[int] = None, reference: str = "deflected") -> dict:
     """Campbell diagram: the first `modes` modes at each rotor speed of `rpm` (increasing),
-    followed across the speeds by their MAC.
+    followed across the speeds by their MAC, each speed linearised about `reference`
+    ("deflected": its steady deflected shape, the default; or "undeformed").
 
     Returns a dict: `rpm` and `speed` (rad/s) of the speeds, and per line (rows) and speed
     (columns) `frequency_hz`, `damping_ratio`, `mac`, `fractions` (lines x speeds x 4), the
@@ -113,7 +116,7 @@ def campbell(blade: Blade, rpm: Union[Sequence[float], np.ndarray], modes: int =
     `ffr-blade campbell --csv`, bit for bit.
     """
     r = np.ascontiguousarray(rpm, dtype=float)
-    out = _ffr_blade._campbell(blade._b, _rad_per_s(r), int(modes), inertial_loads, geometric_stiffness, elements)
+    out = _ffr_blade._campbell(blade._b, _rad_per_s(r), int(modes), inertial_loads, geometric_stiffness, elements, reference)
     out["rpm"] = r
     return out
 

@@ -3,7 +3,7 @@
 //! out, the GIL released while the library computes). The Python face with its docstrings
 //! and type hints is python/ffr_blade/__init__.py; this file only converts.
 
-use ffr_blade::analysis::campbell::{campbell as campbell_of, label_modes};
+use ffr_blade::analysis::campbell::{campbell_about, label_modes};
 use ffr_blade::analysis::modal::modes_at;
 use ffr_blade::fmi::config::FmuBlade;
 use ffr_blade::fmi::instance::Instance;
@@ -11,7 +11,8 @@ use ffr_blade::fmi::params::Value;
 use ffr_blade::fmi::variables::{resolve, Access, Slot};
 use ffr_blade::fmi::xml::scalars;
 use ffr_blade::io::BladeFileError;
-use ffr_blade::model::{steady_rotation, Blade as BladeData, Discretisation, FfrModel, GeometricStiffness, ModelOptions, Projection};
+use ffr_blade::model::reference::{model_about, Reference};
+use ffr_blade::model::{steady_rotation, Blade as BladeData, Discretisation, GeometricStiffness, ModelOptions, Projection};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{Complex64, IntoPyArray, PyReadonlyArray1};
 use pyo3::create_exception;
@@ -53,6 +54,10 @@ fn blade_error(py: Python<'_>, e: &BladeFileError) -> PyErr {
 
 fn projection(s: &str) -> PyResult<Projection> {
     s.parse().map_err(|e: String| PyValueError::new_err(format!("inertial_loads: {e}")))
+}
+
+fn reference_of(s: &str) -> PyResult<Reference> {
+    s.parse().map_err(|e: String| PyValueError::new_err(format!("reference: {e}")))
 }
 
 fn geometric(s: &str) -> PyResult<GeometricStiffness> {
@@ -137,7 +142,8 @@ impl Blade {
     }
 
     /// Modes at one speed: see ffr_blade.Blade.modes.
-    #[pyo3(signature = (speed, n, inertial_loads, geometric_stiffness, elements))]
+    #[pyo3(signature = (speed, n, inertial_loads, geometric_stiffness, elements, reference))]
+    #[allow(clippy::too_many_arguments)]
     fn _modes<'py>(
         &self,
         py: Python<'py>,
@@ -146,7 +152,9 @@ impl Blade {
         inertial_loads: &str,
         geometric_stiffness: &str,
         elements: Option<usize>,
+        reference: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let reference = reference_of(reference)?;
         if !(speed.is_finite() && speed >= 0.0) {
             return Err(PyValueError::new_err(format!("rotor speed {speed} rad/s: must be a non-negative number")));
         }
@@ -157,11 +165,12 @@ impl Blade {
         let blade = self.with_elements(elements)?;
         let (model, modes) = py
             .detach(|| {
-                let model = FfrModel::new(&blade, options);
-                let modes = modes_at(&model, &steady_rotation(&blade.rotor, speed), n);
+                let motion = steady_rotation(&blade.rotor, speed);
+                let model = model_about(&blade, options, reference, &motion, &[]).map_err(|e| e.to_string())?;
+                let modes = modes_at(&model, &motion, n).map_err(|e| e.to_string());
                 modes.map(|m| (model, m))
             })
-            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            .map_err(PyRuntimeError::new_err)?;
         let labels = label_modes(&modes);
         let nodes = model.mesh.nodes.len();
         let mut shapes = Array3::<Complex64>::zeros((modes.len(), nodes, 6));
@@ -200,7 +209,8 @@ impl Blade {
 
 /// Campbell diagram: see ffr_blade.campbell.
 #[pyfunction]
-#[pyo3(signature = (blade, speeds, n, inertial_loads, geometric_stiffness, elements))]
+#[pyo3(signature = (blade, speeds, n, inertial_loads, geometric_stiffness, elements, reference))]
+#[allow(clippy::too_many_arguments)]
 fn _campbell<'py>(
     py: Python<'py>,
     blade: &Blade,
@@ -209,7 +219,9 @@ fn _campbell<'py>(
     inertial_loads: &str,
     geometric_stiffness: &str,
     elements: Option<usize>,
+    reference: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let reference = reference_of(reference)?;
     let speeds: Vec<f64> = speeds.as_slice()?.to_vec();
     if speeds.is_empty() || speeds.iter().any(|w| !(w.is_finite() && *w >= 0.0)) || speeds.windows(2).any(|w| w[1] <= w[0]) {
         return Err(PyValueError::new_err("rpm: one or more non-negative speeds in increasing order"));
@@ -221,8 +233,7 @@ fn _campbell<'py>(
     let data = blade.with_elements(elements)?;
     let c = py
         .detach(|| {
-            let model = FfrModel::new(&data, options);
-            campbell_of(&model, &data.rotor, &speeds, n)
+            campbell_about(&data, options, reference, &[], &speeds, n)
         })
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let (l, s) = (c.lines.len(), c.speeds.len());
