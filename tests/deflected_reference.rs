@@ -15,8 +15,8 @@ use common::*;
 use ffr_blade::analysis::modal::{modes_at, ModeKind};
 use ffr_blade::analysis::statics::steady_deflection;
 use ffr_blade::io::load_blade;
-use ffr_blade::model::reference::steady_reference;
 use ffr_blade::model::linearisation::LinearisationCheck;
+use ffr_blade::model::reference::steady_reference;
 use ffr_blade::model::resultants::InertialMaps;
 use ffr_blade::model::*;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -235,7 +235,8 @@ const EXUDYN_TIP_MM: [f64; 2] = [-6.0239, -242.549];
 const EXUDYN_ROOT_MOMENT: f64 = 4351.61;
 /// flap 1, lag 1, flap 2, flap 3 (Hz; linearised, ≤ 0.3 % mesh uncertainty); torsion 1 from
 /// Exudyn's time domain, 24.92–25.14 Hz (its linearisation, 24.73 Hz, is known to be low)
-const EXUDYN_MODES: [(ModeKind, usize, f64); 4] = [(ModeKind::Flap, 1, 7.1078), (ModeKind::Lag, 1, 10.2885), (ModeKind::Flap, 2, 18.5703), (ModeKind::Flap, 3, 35.1878)];
+const EXUDYN_MODES: [(ModeKind, usize, f64); 4] =
+    [(ModeKind::Flap, 1, 7.1078), (ModeKind::Lag, 1, 10.2885), (ModeKind::Flap, 2, 18.5703), (ModeKind::Flap, 3, 35.1878)];
 
 #[test]
 fn static_state_and_modes_about_it_match_the_geometrically_exact_beam() {
@@ -318,7 +319,8 @@ fn the_check_is_quiet_on_the_validation_cases() {
 #[test]
 fn straight_blades_are_unchanged_by_the_deflected_reference() {
     // no cone, no sweep: the deflected reference is the stretched blade (axial only)
-    let u = Uniform { length: 5.0, mass: 10.0, ei_flap: 3e4, ei_lag: 1.9e6, gj: 2.4e4, ea: 1e10, m_xixi: 0.1, m_etaeta: 2e-3, elements: 20 };
+    let u =
+        Uniform { length: 5.0, mass: 10.0, ei_flap: 3e4, ei_lag: 1.9e6, gj: 2.4e4, ea: 1e10, m_xixi: 0.1, m_etaeta: 2e-3, elements: 20 };
     let blade = uniform_blade(&u);
     let motion = steady_rotation(&blade.rotor, 40.0);
     let a = modes_at(&FfrModel::new(&blade, ModelOptions::default()), &motion, 6).unwrap();

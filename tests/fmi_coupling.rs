@@ -92,7 +92,7 @@ fn moving(hub_frame: i32, aero_frame: i32) -> Fmu {
         set(station_vr(def("AERO_FORCE"), i, 1), -30.0 * s);
         set(station_vr(def("AERO_MOMENT"), i, 0), -20.0 * s);
     }
-    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+    f.exit_initialization();
     for n in 0..5 {
         assert_eq!(unsafe { fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0) }, fmi2OK);
     }

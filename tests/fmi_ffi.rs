@@ -47,15 +47,14 @@ fn outputs_equal_the_library_time_integration_bitwise() {
     }
     set(&f, VR_HUB_OMEGA + 2, 44.4);
     set(&f, VR_HUB_GRAVITY + 2, -9.81);
-    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+    f.exit_initialization();
     // the FMU's default parameters: nodal, h_max 1 ms, ρ∞ 0.8, steady initial state, the
-    // deflected reference under the initial inputs
+    // undeformed reference
     let opts = DynamicsOptions { initial: ffr_blade::sim::InitialState::Steady, ..DynamicsOptions::default() };
+    let mut sim = Simulator::new(&blade, opts).unwrap();
     let mut inputs = Inputs::new(ns, Default::default());
     inputs.motion.omega = Vector3::new(0.0, 0.0, 44.4);
     inputs.motion.gravity = Vector3::new(0.0, 0.0, -9.81);
-    let model = ffr_blade::model::reference::steady_reference(&blade, opts.model, &inputs.motion, &vec![0.0; 6 * ns]).unwrap();
-    let mut sim = Simulator::from_model(model, &blade.rotor, opts).unwrap();
     sim.initialize(0.0, &inputs).unwrap();
     let mut out = Outputs::new(ns);
     let (mut t, h) = (0.0, 0.0025);
@@ -542,8 +541,8 @@ fn gust_run(comm: f64, derivatives: bool) -> Vec<[f64; 3]> {
         assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
         assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
         assert_eq!(set(&f, VR_HUB_OMEGA + 2, 44.4), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK);
     }
+    f.exit_initialization();
     let steps = (end / comm).round() as usize;
     let every = (0.01 / comm).round() as usize;
     let mut out = Vec::new();
@@ -897,7 +896,7 @@ fn rotor_mode_station_motion_in_the_shaft_frame_is_the_root_frame_motion_carried
     // the steady deflection (Initialization Mode), then a load history that sets the blade
     // vibrating (non-zero elastic velocities)
     check(&f);
-    unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+    f.exit_initialization();
     for n in 0..20 {
         assert_eq!(set(&f, aero_force_z(5), 300.0 * (n as f64 * 0.7).sin()), fmi2OK);
         unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
@@ -929,7 +928,7 @@ fn station_loads_in_the_shaft_frame_act_as_the_same_loads_in_the_root_frame() {
                 assert_eq!(set(&f, STATION_BASE + STATION_STRIDE * 6 + OFF_AERO_MOMENT + k, ml[k as usize]), fmi2OK);
             }
             if n == 0 {
-                unsafe { assert_eq!(fmi2ExitInitializationMode(f.c), fmi2OK) };
+                f.exit_initialization();
             }
             unsafe { assert_eq!(fmi2DoStep(f.c, n as f64 * 2e-3, 2e-3, 0), fmi2OK) };
             rows.push(read_all(&f, &outputs));

@@ -16,7 +16,9 @@ fn start(modal: bool, omega: f64) -> Fmu {
     f.enter_initialization();
     assert_eq!(f.set_boolean(VR_MODAL, modal), fmi2OK);
     assert_eq!(f.set_real(VR_HUB_OMEGA + 2, omega), fmi2OK);
-    assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
+    // the default blade at speed without lift is beyond the undeformed linearisation: warned
+    let s = unsafe { fmi2ExitInitializationMode(f.c) };
+    assert!(s == fmi2OK || s == fmi2Warning, "{s}");
     f
 }
 

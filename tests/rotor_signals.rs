@@ -183,7 +183,10 @@ fn cyclic_pitch_of_the_cli_equals_the_fmu_fed_with_input_derivatives() {
         inst.set_input_derivatives(&vr, &[1, 1, 2, 1, 2, 1, 2], &[w, d[1], d[2], d[2], d[3], d[3], d[4]]).unwrap();
     };
     set_rotor(&mut inst, 0.0);
-    inst.exit_initialization().unwrap();
+    // a warning of the linearisation check is not a failure
+    if let Err(e) = inst.exit_initialization() {
+        assert_eq!(e.status, ffr_blade::fmi::status::Status::Warning, "{}", e.message);
+    }
     let out = [VR_SHAFT_FORCE, VR_SHAFT_FORCE + 1, VR_SHAFT_FORCE + 2, VR_SHAFT_MOMENT, VR_SHAFT_MOMENT + 1, VR_SHAFT_MOMENT + 2];
     let mut got = vec![];
     let mut v = [0.0; 6];
@@ -191,7 +194,9 @@ fn cyclic_pitch_of_the_cli_equals_the_fmu_fed_with_input_derivatives() {
     got.push(v);
     for k in 0..cli.len() - 1 {
         set_rotor(&mut inst, k as f64 * 1e-3);
-        inst.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        if let Err(e) = inst.do_step(k as f64 * 1e-3, 1e-3) {
+            assert_eq!(e.status, ffr_blade::fmi::status::Status::Warning, "{}", e.message);
+        }
         inst.get_real(&out, &mut v).unwrap();
         got.push(v);
     }

@@ -150,7 +150,8 @@ _ROTOR_VECTORS = ["hub_acc", "hub_omega", "hub_omega_dot", "gravity"]
 def simulate_rotor(blade: Blade, time: Union[Sequence[float], np.ndarray], speed, azimuth=None, speed_dot=0.0,
                    pitch=0.0, pitch_rate=0.0, pitch_acc=0.0, hub_acc=None, hub_omega=None, hub_omega_dot=None,
                    gravity=None, force=None, moment=None, loads_frame: str = "root", h_max: float = 1e-3,
-                   rho_inf: float = 0.8, modes: Optional[int] = None, initial_state: str = "steady") -> dict:
+                   rho_inf: float = 0.8, modes: Optional[int] = None, initial_state: str = "steady",
+                   reference: str = "undeformed") -> dict:
     """Time integration in rotor mode with typed inputs (the library's rotor signals, the
     same derivation of the root motion as the FMU's hub.frame = 2 and `ffr-blade simulate
     --rotor`).
@@ -163,7 +164,10 @@ def simulate_rotor(blade: Blade, time: Union[Sequence[float], np.ndarray], speed
     non-rotating hub frame (z up the shaft). `force`, `moment`: station loads per length,
     (stations, 3) or (len(time), stations, 3), in root-frame components or, with
     `loads_frame="shaft"`, in the rotating shaft frame. `modes`: the modal form with that many
-    modes (default nodal); `initial_state`: "steady" or "rest".
+    modes (default nodal); `initial_state`: "steady" or "rest"; `reference`: "undeformed"
+    (the default, as the FMU's) or "deflected" (the steady deflected shape under the inputs at
+    the first point, as the FMU's `structure.reference = 1`; the undeformed blade where none is
+    found).
 
     Returns a dict of arrays: `time`; (len(time), 3) `shaft_force`, `shaft_moment` (about the
     hub centre), `root_force`, `root_moment`, `tip_disp`, `tip_rot`; (len(time), stations, 3)
@@ -182,7 +186,7 @@ def simulate_rotor(blade: Blade, time: Union[Sequence[float], np.ndarray], speed
     rotor = np.column_stack([values[k] for k in _ROTOR_INPUTS] + [vector(v) for v in (hub_acc, hub_omega, hub_omega_dot, gravity)])
     loads = lambda v: np.ascontiguousarray(np.broadcast_to(np.asarray(0.0 if v is None else v, dtype=float), (n, ns, 3)))
     return _ffr_blade._simulate_rotor(blade._b, t, np.ascontiguousarray(rotor), loads(force), loads(moment), loads_frame,
-                                      float(h_max), float(rho_inf), modes, initial_state)
+                                      float(h_max), float(rho_inf), modes, initial_state, reference)
 
 
 def lift_loads(blade: Blade, time: Union[Sequence[float], np.ndarray], lift: float = 2500.0,

@@ -231,11 +231,7 @@ fn _campbell<'py>(
     }
     let options = ModelOptions { projection: projection(inertial_loads)?, geometric_stiffness: geometric(geometric_stiffness)? };
     let data = blade.with_elements(elements)?;
-    let c = py
-        .detach(|| {
-            campbell_about(&data, options, reference, &[], &speeds, n)
-        })
-        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let c = py.detach(|| campbell_about(&data, options, reference, &[], &speeds, n)).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let (l, s) = (c.lines.len(), c.speeds.len());
     let at = |f: &dyn Fn(&ffr_blade::analysis::campbell::LinePoint) -> f64| {
         Array2::from_shape_fn((l, s), |(i, j)| c.lines[i].points.get(j).map(f).unwrap_or(f64::NAN))
@@ -320,6 +316,11 @@ fn _simulate<'py>(
         let log: ffr_blade::fmi::instance::LogFn = Box::new(|_, _, _| {});
         let mut inst = Instance::with_blade("python", fmu, log, false);
         let fail = |what: &str, e: ffr_blade::fmi::status::Failure| format!("{what}: {}", e.message);
+        // an fmi2Warning (the linearisation check) is no failure of the run
+        let warned = |r: Result<(), ffr_blade::fmi::status::Failure>| match r {
+            Err(e) if e.status == ffr_blade::fmi::status::Status::Warning => Ok(()),
+            r => r,
+        };
         for (vr, v) in &params {
             match v {
                 Value::Real(x) => inst.set_real(&[*vr], &[*x]),
@@ -336,14 +337,15 @@ fn _simulate<'py>(
         // fmpy's simulate_fmu does); the outputs of point k are those after the step to it
         for k in 0..time.len() {
             if k > 0 {
-                inst.do_step(time[k - 1], time[k] - time[k - 1]).map_err(|e| fail(&format!("step from t = {} s", time[k - 1]), e))?;
+                warned(inst.do_step(time[k - 1], time[k] - time[k - 1]))
+                    .map_err(|e| fail(&format!("step from t = {} s", time[k - 1]), e))?;
             }
             for (j, s) in series.iter().enumerate() {
                 u[j] = s.1[k];
             }
             inst.set_real(&vrs, &u).map_err(|e| fail(&format!("inputs at t = {} s", time[k]), e))?;
             if k == 0 {
-                inst.exit_initialization().map_err(|e| fail("initialisation", e))?;
+                warned(inst.exit_initialization()).map_err(|e| fail("initialisation", e))?;
             }
             inst.get_real(out_vrs, &mut rows[k * out_vrs.len()..(k + 1) * out_vrs.len()]).map_err(|e| fail("outputs", e))?;
         }

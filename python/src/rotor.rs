@@ -3,7 +3,8 @@
 //! --rotor`), and the default load scenario (`ffr_blade::sim::scenario`). Conversion only.
 
 use crate::{Blade, SimulationError};
-use ffr_blade::model::ModelOptions;
+use ffr_blade::model::reference::{steady_reference, Reference};
+use ffr_blade::model::{FfrModel, ModelOptions};
 use ffr_blade::sim::rotor::{self, AeroFrame, RotorInputs, ROTOR_INPUTS};
 use ffr_blade::sim::scenario::{span_shares, Gust, LiftScenario};
 use ffr_blade::sim::{DynamicsOptions, Form, InitialState, Inputs, Simulator};
@@ -47,7 +48,7 @@ fn locate(time: &[f64], t: f64) -> (usize, f64) {
 
 /// A time run in rotor mode: see ffr_blade.simulate_rotor.
 #[pyfunction]
-#[pyo3(signature = (blade, time, rotor, force, moment, loads_frame, h_max, rho_inf, modes, initial_state))]
+#[pyo3(signature = (blade, time, rotor, force, moment, loads_frame, h_max, rho_inf, modes, initial_state, reference))]
 #[allow(clippy::too_many_arguments)]
 pub fn _simulate_rotor<'py>(
     py: Python<'py>,
@@ -61,7 +62,9 @@ pub fn _simulate_rotor<'py>(
     rho_inf: f64,
     modes: Option<usize>,
     initial_state: &str,
+    reference: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let reference: Reference = reference.parse().map_err(|e: String| PyValueError::new_err(format!("reference: {e}")))?;
     let time = time.as_slice()?.to_vec();
     let n = time.len();
     if n < 2 || time.iter().any(|t| !t.is_finite()) || time.windows(2).any(|w| w[1] <= w[0]) {
@@ -91,7 +94,6 @@ pub fn _simulate_rotor<'py>(
     let width = 18 + 12 * ns;
     let rows = py
         .detach(|| -> Result<Vec<f64>, String> {
-            let mut sim = Simulator::new(&data, opts).map_err(|e| e.to_string())?;
             let mut rows = vec![0.0; n * width];
             let mut inputs_at = |t: f64, r: &mut RotorInputs, u: &mut Inputs| {
                 let (k, w) = locate(&time, t);
@@ -104,6 +106,19 @@ pub fn _simulate_rotor<'py>(
                     u.aero_moment[j] = Vector3::from_fn(|c, _| lerp(moment[(k, j, c)], moment[(k + 1, j, c)]));
                 }
             };
+            // the deflected reference under the root-frame inputs at the first point, as the FMU
+            // solves it at initialisation (and, as there, the undeformed blade where none is found)
+            let model = match reference {
+                Reference::Undeformed => FfrModel::new(&data, opts.model),
+                Reference::Deflected => {
+                    let (mut r, mut u) = (RotorInputs::default(), Inputs::new(ns, Default::default()));
+                    inputs_at(time[0], &mut r, &mut u);
+                    rotor::drive(&data.rotor, &r, loads, &mut u);
+                    let packed: Vec<f64> = u.packed_loads().collect();
+                    steady_reference(&data, opts.model, &u.motion, &packed).unwrap_or_else(|_| FfrModel::new(&data, opts.model))
+                }
+            };
+            let mut sim = Simulator::from_model(model, &data.rotor, opts).map_err(|e| e.to_string())?;
             let mut record = |p: rotor::RotorPoint| {
                 let row = &mut rows[p.index * width..(p.index + 1) * width];
                 let (o, s) = (p.outputs, p.shaft);

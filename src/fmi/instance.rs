@@ -176,11 +176,19 @@ impl Instance {
             Damping::Modal { ratio } => Damping::Modal { ratio: ratio * params.damping_scale },
         };
         let options = params.options(blade.rotor.nominal_speed);
-        let model = match reference {
+        // where no steady deflected shape is found (a load the blade cannot carry at rest, a
+        // divergence) the undeformed blade, said in a warning; the linearisation check then
+        // reports how far the blade is from it
+        let model = match reference.map(|u| steady_reference(&blade, options.model, &u.motion, &u.packed_loads().collect::<Vec<_>>())) {
             None => FfrModel::new(&blade, options.model),
-            Some(u) => steady_reference(&blade, options.model, &u.motion, &u.packed_loads().collect::<Vec<_>>()).map_err(|e| {
-                Failure::error(format!("cannot set up the blade model: structure.reference = 1 (deflected) under the initial inputs: {e}"))
-            })?,
+            Some(Ok(model)) => model,
+            Some(Err(e)) => {
+                self.log(
+                    Status::Warning,
+                    &format!("structure.reference = 1 (deflected): {e}; the blade is linearised about the undeformed blade instead"),
+                );
+                FfrModel::new(&blade, options.model)
+            }
         };
         Simulator::from_model(model, &blade.rotor, options).map_err(|e| Failure::error(format!("cannot set up the blade model: {e}")))
     }

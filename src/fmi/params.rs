@@ -60,7 +60,7 @@ impl Default for FmuParams {
             geometric_stiffness: GeometricStiffness::Full,
             hub_frame: HubFrame::Root,
             aero_frame: AeroFrame::Root,
-            reference: Reference::Deflected,
+            reference: Reference::Undeformed,
         }
     }
 }

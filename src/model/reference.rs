@@ -84,7 +84,9 @@ impl std::fmt::Display for ReferenceError {
 impl std::error::Error for ReferenceError {}
 
 /// Newton iterations before giving up.
-pub const MAX_ITERATIONS: usize = 30;
+pub const MAX_ITERATIONS: usize = 60;
+/// The largest section rotation (rad) of one Newton step, and of node displacement over L.
+pub const MAX_TURN: f64 = 0.2;
 /// Converged when the residual is below this fraction of the steady load, or when the last
 /// Newton step moved no node by more than `STEP_TOLERANCE` of the blade length and turned
 /// none by more than that (rad): with a nearly inextensible blade (EA/EI·L² ~ 1e7) the
@@ -170,11 +172,18 @@ pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion
         if !r.iter().all(|x| x.is_finite()) {
             return Err(ReferenceError::Unstable { iteration, negative_pivots: 0 });
         }
+        // a step that would turn a section by more than MAX_TURN (or move a node by more than
+        // MAX_TURN × L) is shortened to it: a large deflection is reached in several steps
+        let largest = (0..config.pos.len()).fold(0.0_f64, |m, k| {
+            let (du, dth) = model.node_motion(&r, k);
+            m.max(du.norm() / length).max(dth.norm())
+        });
+        let scale = if largest > MAX_TURN { MAX_TURN / largest } else { 1.0 };
         let mut step = 0.0_f64;
         for k in 0..config.pos.len() {
             let (du, dth) = model.node_motion(&r, k);
-            step = step.max(du.norm() / length).max(dth.norm());
-            config.advance(k, du, dth);
+            step = step.max(scale * du.norm() / length).max(scale * dth.norm());
+            config.advance(k, scale * du, scale * dth);
         }
         model = FfrModel::on_mesh(blade, options, mesh0.deformed(&config));
         last_step = step;

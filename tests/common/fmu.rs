@@ -146,7 +146,15 @@ impl Fmu {
         (!c.is_null()).then_some(Fmu { c, name: name.to_string(), logging, _cb: cb })
     }
 
-    /// Sets `structure.reference` (1 deflected, the FMU's default; 2 undeformed).
+    /// Leaves Initialization Mode: fmi2OK, or fmi2Warning where the initial state is near or
+    /// beyond what the linearisation about the blade's reference vouches for (the default
+    /// blade at speed without lift is at the limit about the undeformed one).
+    pub fn exit_initialization(&self) {
+        let s = unsafe { fmi2ExitInitializationMode(self.c) };
+        assert!(s == fmi2OK || s == fmi2Warning, "fmi2ExitInitializationMode returned {s}");
+    }
+
+    /// Sets `structure.reference` (1 deflected; 2 undeformed, the FMU's default).
     pub fn set_reference(&self, code: i32) {
         assert_eq!(unsafe { fmi2SetInteger(self.c, &VR_REFERENCE, 1, &code) }, fmi2OK);
     }

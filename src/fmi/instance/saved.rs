@@ -64,8 +64,8 @@ impl Instance {
             }
             u
         });
-        if (s.params.reference == Reference::Deflected) != reference.is_some() && s.sim.is_some() {
-            return Err(Failure::error("the state's reference configuration does not match its structure.reference"));
+        if s.params.reference == Reference::Undeformed && reference.is_some() {
+            return Err(Failure::error("the state has a deflected reference but structure.reference = 2 (undeformed)"));
         }
         // Some(None): keep the current simulator (same parameters and reference); Some(Some(new)): replace it
         let replacement: Option<Option<Simulator>> = match &s.sim {
