@@ -64,7 +64,9 @@ fn outputs_equal_the_library_time_integration_bitwise() {
             set(&f, aero_force_z(i), load * (i + 1) as f64 / ns as f64);
             inputs.aero_force[i].z = load * (i + 1) as f64 / ns as f64;
         }
-        assert_eq!(unsafe { fmi2DoStep(f.c, t, h, 1) }, fmi2OK);
+        // (fmi2Warning where the loads carry the blade back across the linearisation check)
+        let s = unsafe { fmi2DoStep(f.c, t, h, 1) };
+        assert!(s == fmi2OK || s == fmi2Warning, "{s}");
         sim.step(&inputs, h).unwrap();
         t += h;
         sim.outputs(&mut out);

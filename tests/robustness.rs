@@ -32,7 +32,9 @@ fn run(f: &Fmu, steps: usize, seed: f64) -> Vec<f64> {
         let load = 800.0 * (seed + 0.01 * k as f64).sin();
         unsafe {
             fmi2SetReal(f.c, &vr_a, 1, &load);
-            assert_eq!(fmi2DoStep(f.c, t, 1e-3, 0), fmi2OK);
+            // (fmi2Warning where the load carries the blade across the linearisation check)
+            let s = fmi2DoStep(f.c, t, 1e-3, 0);
+            assert!(s == fmi2OK || s == fmi2Warning, "{s}");
             fmi2GetReal(f.c, outs.as_ptr(), 4, v.as_mut_ptr());
         }
         t += 1e-3;

@@ -18,9 +18,10 @@ use nalgebra::Vector3;
 
 /// An elastic slope change above this fraction of the reference's slope (or of the floor)
 /// is outside what the linearisation vouches for. Calibrated against the geometrically
-/// exact beam (docs/theory.md §10.3): at a ratio of 0.25 the 1/rev loads of the undeformed
-/// reference are off by about 5 %.
-pub const SLOPE_RATIO_LIMIT: f64 = 0.5;
+/// exact beam (docs/theory.md §10.3, the coned blade at lift fractions 1, ¾, ½, 0): at 0.25
+/// the undeformed reference's in-plane 1/rev loads are within 2 % and its small flap-side
+/// ones within 50 %; at 0.5 they are 5–16 % and 2–3 times off.
+pub const SLOPE_RATIO_LIMIT: f64 = 0.25;
 /// The slope (rad) the ratios are taken against where the reference's own is smaller.
 pub const ANGLE_FLOOR: f64 = 0.05;
 /// Largest section rotation (rad).

@@ -78,21 +78,16 @@ ex_, ez_ = np.array([1., 0, 0]), np.array([0, 0, 1.])
 CH = ['shaft.force[%d]' % k for k in (1, 2, 3)] + ['shaft.moment[%d]' % k for k in (1, 2, 3)] + \
      ['tip.disp[%d]' % k for k in (1, 2, 3)] + ['tip.rot[%d]' % k for k in (1, 2, 3)]
 
-
 def Rx(a):
     c, s = math.cos(a), math.sin(a); return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
 
 def Ry(a):
     c, s = math.cos(a), math.sin(a); return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
-
 def Rz(a):
     c, s = math.cos(a), math.sin(a); return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
 
-
 RC = Ry(-beta)                    # coned frame C in S: x_C = (cos b, 0, sin b)
-
 
 def logm3(R):
     """rotation vector of a rotation matrix"""
@@ -101,18 +96,15 @@ def logm3(R):
     w = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
     return w * (a / math.sin(a) if a > 1e-8 else 1.0)
 
-
 def pitch(t):
     """theta, theta', theta'', theta''', theta'''' of the 1/rev cyclic"""
     c, s = math.cos(Om * t), math.sin(Om * t)
     return TH0 * np.array([c, -Om * s, -Om ** 2 * c, Om ** 3 * s, Om ** 4 * c])
 
-
 def strip_load(sst):
     """f_z(s) of full lift as the FMU spreads station values: linear between stations, held outside"""
     fst = m * Om ** 2 * (e + sst * math.cos(beta)) * math.sin(beta)
     return lambda s: np.interp(s, sst, fst)
-
 
 def nodal_line_load(ne, f):
     """consistent nodal loads of a line load f(s) (linear shape functions), Gauss 8 per element"""
@@ -125,14 +117,12 @@ def nodal_line_load(ne, f):
             Fn[k] += np.sum(w * fv * (1 - N1)); Fn[k + 1] += np.sum(w * fv * N1)
     return Fn
 
-
 # ------------------------------------------------------------------------------------ FMU side
 def build_fmu():
     path = os.path.join(args.out, 'coned.fmu')
     cmd = [args.ffr, 'package', args.blade, '--stations', '10', '--out', path] + (['--binary', args.ffr_so] if args.ffr_so else [])
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     return path
-
 
 class FMU:
     def __init__(self, path):
@@ -154,13 +144,11 @@ class FMU:
     def vr(self, names):
         return [self.var[n].valueReference for n in names]
 
-
 def fmu_params(extra=()):
     P = {'hub.frame': 2, 'aero.frame': 1, 'initial_state': 2, 'solver.h_max': 1e-3}
     for kv in list(args.fmu_param) + list(extra):
         k, v = kv.split('=', 1); P[k] = v
     return P
-
 
 def fmu_stations(F):
     f = F.open(fmu_params()); f.enterInitializationMode(); f.exitInitializationMode()
@@ -168,7 +156,6 @@ def fmu_stations(F):
     s = np.array(f.getReal(F.vr(['aero[%d].s' % i for i in range(1, n + 1)])))
     f.terminate(); f.freeInstance()
     return s
-
 
 def fmu_run(F, sst, pitch_on, grav_on, lift, revs, hc=1e-3, outs=CH):
     """step-by-step run: inputs at t_n (+ their 1st/2nd derivatives for the step), outputs read at
@@ -196,7 +183,6 @@ def fmu_run(F, sst, pitch_on, grav_on, lift, revs, hc=1e-3, outs=CH):
     wall = time.perf_counter() - t0
     f.terminate(); f.freeInstance()
     return tt, Y, wall
-
 
 # ------------------------------------------------------------------------------- harmonic fit
 def harm_fit(t, Y, wfree, nh=3, search=True):
@@ -234,7 +220,6 @@ def harm_fit(t, Y, wfree, nh=3, search=True):
     free_amp = [np.hypot(C[1 + 2 * nh + 2 * j], C[2 + 2 * nh + 2 * j]) for j in range(len(ws))]
     return dict(mean=C[0], cos1=C[1], sin1=C[2], cos2=C[3], sin2=C[4], free_w=ws, free_amp=free_amp, rel_res=res)
 
-
 def summarize(t, Y, wfree):
     """fit on the whole record and on each half (the half-record spread is the fit uncertainty)"""
     full = harm_fit(t, Y, wfree); n = len(t) // 2
@@ -249,14 +234,12 @@ def summarize(t, Y, wfree):
                        free_amp=[float(a[j]) for a in full['free_amp']], rel_res=float(full['rel_res'][j]))
     return dict(channels=out, free_hz=[w / (2 * math.pi) for w in full['free_w']])
 
-
 # -------------------------------------------------------------------------------- Exudyn side
 def exu_imports():
     global exu
     import exudyn as exu
     from exudyn import utilities as U
     return exu, U
-
 
 def section(U, betaD=0.0):
     sec = exu.BeamSection()
@@ -265,17 +248,14 @@ def section(U, betaD=0.0):
     sec.inertia = Jsec; sec.massPerLength = m
     return sec
 
-
 def quiet(s, static=False):
     s.solution.file.write = False; s.show.computationTime = False
     s.staticSolver.verboseMode = int(os.environ.get("EXUV", "0")); s.timeIntegration.verboseMode = int(os.environ.get("EXUT", "0"))
     s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
 
-
 def geo(ne):
     sn = np.linspace(0, L, ne + 1)
     return sn, np.array([e * ex_ + s * (RC @ ex_) for s in sn])
-
 
 def add_beam(mbs, U, ne, init=None):
     sn, P0 = geo(ne); ep0 = U.RotationMatrix2EulerParameters(RC)
@@ -288,13 +268,11 @@ def add_beam(mbs, U, ne, init=None):
                                                           visualization=U.VObjectBeamGeometricallyExact(show=False))) for k in range(ne)]
     return nds, beams
 
-
 def node_state(mbs, nds):
     P = np.array([mbs.GetNodeOutput(n, exu.OutputVariableType.Position) for n in nds])
     R = np.array([np.array(mbs.GetNodeOutput(n, exu.OutputVariableType.RotationMatrix)).reshape(3, 3) for n in nds])
     C = np.array([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates) for n in nds])
     return P, R, C
-
 
 def steady(ne, Fl=None):
     """case S (Fl: nodal lift forces along the root-frame z, T2's start): returns the outputs and the node state (positions, rotations, EP coordinates)"""
@@ -336,7 +314,6 @@ def steady(ne, Fl=None):
     out.update({'shaft.force[%d]' % (k + 1): FS[k] for k in range(3)}); out.update({'shaft.moment[%d]' % (k + 1): MS[k] for k in range(3)})
     return {k: float(v) for k, v in out.items()}, dict(P=P, R=R, C=C, fixed_point_passes=it + 1)
 
-
 def sign_calibration(U):
     """blade-on-hub = sign * ObjectJointGeneric Force/TorqueLocal (marker 0 = support) under
     GeneralizedAlpha: a rigid body clamped to ground under a known force / torque"""
@@ -358,7 +335,6 @@ def sign_calibration(U):
         else: sM[k - 3] = T[k - 3] / to[k - 3]
     assert np.allclose(np.abs(np.r_[sF, sM]), 1, atol=1e-6), (sF, sM)
     return np.round(sF), np.round(sM)
-
 
 def linrot(ne, st):
     """case M: rotating-frame linearisation about the steady state st (from steady())"""
@@ -423,13 +399,11 @@ def linrot(ne, st):
                           shares={k: float(v / tot) for k, v in E.items()}))
     return modes
 
-
 def label_modes(modes):
     cnt = {}; out = {}
     for md in modes:
         cnt[md['type']] = cnt.get(md['type'], 0) + 1; out.setdefault('%s %d' % (md['type'], cnt[md['type']]), md['f'])
     return out
-
 
 def rotor_run(ne, h, lift, st, sst, sgnF, sgnM, pitch_on=True, grav_on=True, damp_revs=None, rec_revs=None):
     """cases T / T2 (and the check T0 without pitch and gravity): returns time, 12 output channels"""
@@ -511,16 +485,12 @@ def rotor_run(ne, h, lift, st, sst, sgnF, sgnM, pitch_on=True, grav_on=True, dam
         Y[n, 9:12] = logm3(A.T @ Rt[n].reshape(3, 3))
     return t, Y, dict(wall=wall, steps=len(t) - 1, t_rec=(hold + damp_revs) * Trev)
 
-
 # ----------------------------------------------------------------------------------------- main
 def jpath(name): return os.path.join(args.out, name)
 
-
 def jload(name): return json.load(open(jpath(name)))
 
-
 def jsave(name, d): json.dump(d, open(jpath(name), 'w'), indent=1, default=float)
-
 
 fmu_path = build_fmu(); F = FMU(fmu_path); sst = fmu_stations(F)
 print('FMU', fmu_path, 'stations s =', np.round(sst, 4))
