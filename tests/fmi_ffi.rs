@@ -7,7 +7,7 @@ use ffr_blade::fmi::ffi::*;
 use ffr_blade::fmi::variables::*;
 use ffr_blade::sim::{DynamicsOptions, Inputs, Outputs, Simulator};
 use nalgebra::Vector3;
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{CStr, CString};
 
 mod common;
 use common::fmu::{blade_resources, callbacks, logged, since, unique, Fmu};
@@ -179,50 +179,23 @@ fn bad_values_and_references() {
     assert!(logged("but the FMU is at t = 0"));
 }
 
-fn snapshot(f: &Fmu) -> Vec<u8> {
-    unsafe {
-        let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2GetFMUstate(f.c, &mut st), fmi2OK);
-        let mut n = 0usize;
-        assert_eq!(fmi2SerializedFMUstateSize(f.c, st, &mut n), fmi2OK);
-        let mut b = vec![0u8; n];
-        assert_eq!(fmi2SerializeFMUstate(f.c, st, b.as_mut_ptr() as *mut c_char, n), fmi2OK);
-        assert_eq!(fmi2FreeFMUstate(f.c, &mut st), fmi2OK);
-        assert!(st.is_null());
-        b
-    }
-}
-
-fn load(f: &Fmu, b: &[u8]) -> fmi2Status {
-    unsafe {
-        let mut st: fmi2FMUstate = std::ptr::null_mut();
-        let s = fmi2DeSerializeFMUstate(f.c, b.as_ptr() as *const c_char, b.len(), &mut st);
-        if s != fmi2OK {
-            return s;
-        }
-        let r = fmi2SetFMUstate(f.c, st);
-        fmi2FreeFMUstate(f.c, &mut st);
-        r
-    }
-}
-
 #[test]
 fn truncated_corrupt_and_foreign_state_bytes_are_refused() {
     let f = initialised();
     set(&f, VR_HUB_OMEGA + 2, 30.0);
     unsafe { fmi2DoStep(f.c, 0.0, 0.01, 0) };
-    let good = snapshot(&f);
+    let good = f.snapshot();
     let mut refused = 0;
     for n in 0..good.len() {
         let g = initialised();
-        assert_ne!(load(&g, &good[..n]), fmi2OK, "a {n}-byte prefix was accepted");
+        assert_ne!(g.load_state(&good[..n]), fmi2OK, "a {n}-byte prefix was accepted");
         refused += 1;
     }
     for i in (0..good.len()).step_by(7) {
         let g = initialised();
         let mut b = good.clone();
         b[i] ^= 0x5a;
-        assert_ne!(load(&g, &b), fmi2OK, "flipping byte {i} was accepted");
+        assert_ne!(g.load_state(&b), fmi2OK, "flipping byte {i} was accepted");
         refused += 1;
     }
     // foreign: a well-formed state (valid checksum) carrying another FMU's GUID hash
@@ -232,12 +205,12 @@ fn truncated_corrupt_and_foreign_state_bytes_are_refused() {
     let sum = config::fnv1a(0xcbf2_9ce4_8422_2325, &foreign[..body]);
     foreign[body..].copy_from_slice(&sum.to_le_bytes());
     let g = initialised();
-    assert_eq!(load(&g, &foreign), fmi2Error);
+    assert_eq!(g.load_state(&foreign), fmi2Error);
     assert!(logged("belongs to another FMU"));
     assert!(refused > 100);
     // and the good bytes still work, resuming exactly
     let g = initialised();
-    assert_eq!(load(&g, &good), fmi2OK);
+    assert_eq!(g.load_state(&good), fmi2OK);
     unsafe {
         assert_eq!(fmi2DoStep(g.c, 0.01, 0.01, 0), fmi2OK);
         assert_eq!(fmi2DoStep(f.c, 0.01, 0.01, 0), fmi2OK);
@@ -276,7 +249,7 @@ fn a_diverging_step_is_discarded_and_the_instance_recovers_from_a_saved_state() 
     let f = initialised();
     set(&f, VR_HUB_OMEGA + 2, 44.4);
     unsafe { assert_eq!(fmi2DoStep(f.c, 0.0, 1e-3, 0), fmi2OK) };
-    let saved = snapshot(&f);
+    let saved = f.snapshot();
     let before = get(&f, VR_TIP_DISP + 2);
     for i in 0..10 {
         set(&f, aero_force_z(i), 1e14);
@@ -289,7 +262,7 @@ fn a_diverging_step_is_discarded_and_the_instance_recovers_from_a_saved_state() 
         assert_eq!(fmi2DoStep(f.c, 1e-3, 1e-3, 0), fmi2Error, "no stepping after a discard without a restore");
     }
     assert!(logged("discarded"));
-    assert_eq!(load(&f, &saved), fmi2OK);
+    assert_eq!(f.load_state(&saved), fmi2OK);
     assert_eq!(get(&f, VR_TIP_DISP + 2), before);
     unsafe { assert_eq!(fmi2DoStep(f.c, 1e-3, 1e-3, 0), fmi2OK) };
 }

@@ -56,28 +56,6 @@ fn run(f: &Fmu, from: usize, steps: usize, speed: impl Fn(f64) -> f64) -> Vec<fm
         .collect()
 }
 
-fn snapshot(f: &Fmu) -> Vec<u8> {
-    unsafe {
-        let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2GetFMUstate(f.c, &mut st), fmi2OK);
-        let mut n = 0usize;
-        assert_eq!(fmi2SerializedFMUstateSize(f.c, st, &mut n), fmi2OK);
-        let mut b = vec![0u8; n];
-        assert_eq!(fmi2SerializeFMUstate(f.c, st, b.as_mut_ptr() as *mut std::ffi::c_char, n), fmi2OK);
-        assert_eq!(fmi2FreeFMUstate(f.c, &mut st), fmi2OK);
-        b
-    }
-}
-
-fn restore(f: &Fmu, b: &[u8]) {
-    unsafe {
-        let mut st: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(fmi2DeSerializeFMUstate(f.c, b.as_ptr() as *const std::ffi::c_char, b.len(), &mut st), fmi2OK);
-        assert_eq!(fmi2SetFMUstate(f.c, st), fmi2OK);
-        fmi2FreeFMUstate(f.c, &mut st);
-    }
-}
-
 #[test]
 fn the_undeformed_reference_warns_at_initialisation_and_the_deflected_one_does_not() {
     let f = coned(2, SPEED);
@@ -129,7 +107,7 @@ fn a_deflected_reference_survives_its_state_bytes() {
     let f = coned(1, SPEED);
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, fmi2OK);
     run(&f, 0, 100, |_| SPEED);
-    let bytes = snapshot(&f);
+    let bytes = f.snapshot();
     let after: Vec<f64> = {
         run(&f, 100, 100, |_| SPEED);
         (0..3).map(|k| f.get_real(VR_TIP_DISP + k)).chain((0..3).map(|k| f.get_real(VR_SHAFT_MOMENT + k))).collect()
@@ -137,7 +115,7 @@ fn a_deflected_reference_survives_its_state_bytes() {
     // a fresh instance with the undeformed reference takes the whole state, its reference too
     let g = coned(2, 0.0);
     assert_eq!(unsafe { fmi2ExitInitializationMode(g.c) }, fmi2OK);
-    restore(&g, &bytes);
+    assert_eq!(g.load_state(&bytes), fmi2OK);
     let mut reference = 0;
     assert_eq!(unsafe { fmi2GetInteger(g.c, &VR_REFERENCE, 1, &mut reference) }, fmi2OK);
     assert_eq!(reference, 1);

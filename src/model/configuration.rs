@@ -45,8 +45,6 @@ pub struct ReferenceShape {
     pub tip: (Vector3<f64>, Matrix3<f64>),
     /// Per aero station: its load point's displacement and its section's rotation.
     pub stations: Vec<(Vector3<f64>, Matrix3<f64>)>,
-    /// The undeformed load point and section axes of each aero station.
-    pub undeformed_stations: Vec<super::loads::StationFrame>,
     /// The undeformed positions of the nodes.
     pub undeformed_nodes: Vec<Vector3<f64>>,
     /// Newton iterations the steady solve took and its final relative residual.

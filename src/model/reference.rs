@@ -24,13 +24,13 @@ use super::mesh::Mesh;
 use crate::linalg::band::BandLu;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-/// The configuration the model is linearised about.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// The configuration the model is linearised about (no default here: the analyses take
+/// `Deflected`, the FMU `Undeformed`, each says why).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Reference {
     /// The undeformed blade (the blade file's geometry with precone and pitch).
     Undeformed,
     /// The steady deflected shape under the steady motion and loads (the operating state).
-    #[default]
     Deflected,
 }
 
@@ -179,14 +179,12 @@ pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion
             m.max(du.norm() / length).max(dth.norm())
         });
         let scale = if largest > MAX_TURN { MAX_TURN / largest } else { 1.0 };
-        let mut step = 0.0_f64;
         for k in 0..config.pos.len() {
             let (du, dth) = model.node_motion(&r, k);
-            step = step.max(scale * du.norm() / length).max(scale * dth.norm());
             config.advance(k, scale * du, scale * dth);
         }
         model = FfrModel::on_mesh(blade, options, mesh0.deformed(&config));
-        last_step = step;
+        last_step = scale * largest;
     }
     Err(ReferenceError::NotConverged { iterations: MAX_ITERATIONS, residual })
 }
@@ -218,10 +216,10 @@ fn finish(
             (def.point - und.point, ra * Rotation3::new(sigma * rel).matrix())
         })
         .collect();
-    model.aero.set_station_frames(undeformed_stations.clone());
+    model.aero.set_station_frames(undeformed_stations);
     model.inv.prestress = external;
     let undeformed_nodes = mesh0.nodes.clone();
-    model.reference = Some(ReferenceShape { configuration, tip, stations, undeformed_stations, undeformed_nodes, iterations, residual });
+    model.reference = Some(ReferenceShape { configuration, tip, stations, undeformed_nodes, iterations, residual });
     model
 }
 
@@ -235,7 +233,7 @@ pub fn internal_force(mesh0: &Mesh, c: &Configuration, model: &FfrModel, root: R
         // the stiffness on the current chord, so that the local forces are in equilibrium in
         // the element's current geometry (on ℓ₀ the end moments' shear would miss ℓ − ℓ₀,
         // and the soft hinge of a stiff blade sees that imbalance)
-        let frame0 = mesh0.element_stiffness(e).1;
+        let frame0 = el0.frame(mesh0.section_at(el0.arc(0.5)).twist);
         let (kl, frame) = model.mesh.element_stiffness(e);
         let el = &model.mesh.elements[e];
         let psi = |node: usize| -> Vector3<f64> {

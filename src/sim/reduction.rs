@@ -146,9 +146,16 @@ impl Reduction {
     /// q = Φ η.
     pub fn expand(&self, eta: &[f64], n: usize) -> Vec<f64> {
         let mut q = vec![0.0; n];
+        self.expand_into(eta, &mut q);
+        q
+    }
+
+    /// q = Φ η into `q` (of the nodal length; no allocation).
+    pub fn expand_into(&self, eta: &[f64], q: &mut [f64]) {
+        let n = q.len();
+        q.iter_mut().for_each(|x| *x = 0.0);
         for (j, e) in eta.iter().enumerate() {
             q.iter_mut().zip(&self.phi[j * n..(j + 1) * n]).for_each(|(x, p)| *x += p * e);
         }
-        q
     }
 }

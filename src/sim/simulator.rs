@@ -105,24 +105,15 @@ pub struct Simulator {
 
 impl Simulator {
     pub fn new(blade: &Blade, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
-        if !(0.0..=1.0).contains(&options.rho_inf) {
-            return Err(DynamicsError::RhoInf(options.rho_inf));
-        }
-        if !(options.h_max.is_finite() && options.h_max > 0.0) {
-            return Err(DynamicsError::Step(options.h_max));
-        }
+        // refused before the model is built
+        check_options(&options)?;
         Simulator::from_model(FfrModel::new(blade, options.model), &blade.rotor, options)
     }
 
     /// The simulator of a model already built, e.g. on a deflected reference
     /// ([`crate::model::reference::model_about`]); `rotor` is its blade's.
     pub fn from_model(model: FfrModel, rotor: &Rotor, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
-        if !(0.0..=1.0).contains(&options.rho_inf) {
-            return Err(DynamicsError::RhoInf(options.rho_inf));
-        }
-        if !(options.h_max.is_finite() && options.h_max > 0.0) {
-            return Err(DynamicsError::Step(options.h_max));
-        }
+        check_options(&options)?;
         if let DampingTerm::Unavailable(why) = &model.inv.damping {
             return Err(DynamicsError::Damping(why.clone()));
         }
@@ -162,7 +153,7 @@ impl Simulator {
                 let q = undeformed_coordinates(&model, r);
                 let mut mq = vec![0.0; n];
                 model.inv.mass.mul_vec(&q, &mut mq);
-                (0..reduced.modes).map(|j| crate::linalg::dot(&reduced.phi[j * n..(j + 1) * n], &mq)).collect()
+                reduced.project_columns(&mq, n)
             }
         };
         Ok(Simulator {
@@ -343,11 +334,7 @@ impl Simulator {
         match &self.backend {
             Backend::Nodal(c) => LinearisationCheck::new(&self.model, &self.axis, &c.state.x),
             Backend::Modal { core, reduced, .. } => {
-                let n = self.model.n;
-                self.q_nodal.iter_mut().for_each(|q| *q = 0.0);
-                for (j, eta) in core.state.x.iter().enumerate() {
-                    self.q_nodal.iter_mut().zip(&reduced.phi[j * n..(j + 1) * n]).for_each(|(q, p)| *q += eta * p);
-                }
+                reduced.expand_into(&core.state.x, &mut self.q_nodal);
                 LinearisationCheck::new(&self.model, &self.axis, &self.q_nodal)
             }
         }
@@ -490,6 +477,17 @@ impl Simulator {
         self.zero_loads = zero;
         m
     }
+}
+
+/// ρ∞ in [0, 1] and a positive, finite h_max.
+fn check_options(options: &DynamicsOptions) -> Result<(), DynamicsError> {
+    if !(0.0..=1.0).contains(&options.rho_inf) {
+        return Err(DynamicsError::RhoInf(options.rho_inf));
+    }
+    if !(options.h_max.is_finite() && options.h_max > 0.0) {
+        return Err(DynamicsError::Step(options.h_max));
+    }
+    Ok(())
 }
 
 /// The coordinates of the undeformed blade about the deflected reference `r`, to first order:

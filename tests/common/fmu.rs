@@ -154,6 +154,36 @@ impl Fmu {
         assert!(s == fmi2OK || s == fmi2Warning, "fmi2ExitInitializationMode returned {s}");
     }
 
+    /// The instance's state as serialised bytes (fmi2GetFMUstate, fmi2SerializeFMUstate).
+    pub fn snapshot(&self) -> Vec<u8> {
+        unsafe {
+            let mut st: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(self.c, &mut st), fmi2OK);
+            let mut n = 0usize;
+            assert_eq!(fmi2SerializedFMUstateSize(self.c, st, &mut n), fmi2OK);
+            let mut b = vec![0u8; n];
+            assert_eq!(fmi2SerializeFMUstate(self.c, st, b.as_mut_ptr() as *mut c_char, n), fmi2OK);
+            assert_eq!(fmi2FreeFMUstate(self.c, &mut st), fmi2OK);
+            assert!(st.is_null());
+            b
+        }
+    }
+
+    /// Puts serialised state bytes back (fmi2DeSerializeFMUstate, fmi2SetFMUstate): the first
+    /// status that is not fmi2OK, else fmi2OK.
+    pub fn load_state(&self, b: &[u8]) -> fmi2Status {
+        unsafe {
+            let mut st: fmi2FMUstate = std::ptr::null_mut();
+            let s = fmi2DeSerializeFMUstate(self.c, b.as_ptr() as *const c_char, b.len(), &mut st);
+            if s != fmi2OK {
+                return s;
+            }
+            let r = fmi2SetFMUstate(self.c, st);
+            fmi2FreeFMUstate(self.c, &mut st);
+            r
+        }
+    }
+
     /// Sets `structure.reference` (1 deflected; 2 undeformed, the FMU's default).
     pub fn set_reference(&self, code: i32) {
         assert_eq!(unsafe { fmi2SetInteger(self.c, &VR_REFERENCE, 1, &code) }, fmi2OK);

@@ -6,6 +6,7 @@
 use super::{Instance, R};
 use crate::fmi::status::Failure;
 use crate::model::linearisation::LinearisationCheck;
+use crate::model::reference::Reference;
 
 /// The check is re-armed once every measure is below this fraction of its limit.
 const REARM: f64 = 0.8;
@@ -19,13 +20,14 @@ impl Instance {
         let check = sim.linearisation_check();
         if !self.lin_warned && check.exceeded() {
             self.lin_warned = true;
-            let advice = match self.params.reference {
-                crate::model::reference::Reference::Undeformed => {
-                    "; set structure.reference = 1 (deflected) to linearise about the steady deflected shape"
+            let (about, advice) = match self.params.reference {
+                Reference::Undeformed => {
+                    ("undeformed blade", "; set structure.reference = 1 (deflected) to linearise about the steady deflected shape")
                 }
-                crate::model::reference::Reference::Deflected => {
-                    "; the blade has moved far from the steady shape of the initial inputs (a run-up, a large change of load): start the FMU nearer this operating state"
-                }
+                Reference::Deflected => (
+                    "deflected reference",
+                    "; the blade has moved far from the steady shape of the initial inputs (a run-up, a large change of load): start the FMU nearer this operating state",
+                ),
             };
             let what = if stepping {
                 format!("fmi2DoStep: at t = {} s the blade", self.time)
@@ -33,12 +35,7 @@ impl Instance {
                 "fmi2ExitInitializationMode: the initial state".to_string()
             };
             return Err(Failure::warning(format!(
-                "{what} is beyond what the linearisation about the {} vouches for: {}{advice}",
-                if self.params.reference == crate::model::reference::Reference::Deflected {
-                    "deflected reference"
-                } else {
-                    "undeformed blade"
-                },
+                "{what} is beyond what the linearisation about the {about} vouches for: {}{advice}",
                 check.describe()
             )));
         }
