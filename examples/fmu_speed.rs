@@ -85,6 +85,14 @@ fn run(modal: bool, modes: i32, geometric: i32, drive: Drive) -> f64 {
 }
 
 fn main() {
+    if let Ok(only) = std::env::var("FMU_SPEED_ONLY") {
+        // one case for a profiler: cyclic-nodal, cyclic-modal, rotor-nodal, ...
+        let (d, form) = only.split_once('-').unwrap_or((&only, "nodal"));
+        let drive = match d { "root" => Drive::Root, "rotor" => Drive::Rotor, _ => Drive::Cyclic };
+        let r = run(form == "modal", 20, 1, drive);
+        println!("{only}: {r:.0} times real time");
+        return;
+    }
     println!("FMU computation (fmi2SetReal + fmi2DoStep + fmi2GetReal, 10 ms communication step, 1 ms internal step), 5 runs, times faster than real time (min / median / max):");
     // the station loads change at every communication step: with the full geometric
     // stiffness K follows them (and the iteration matrix is refactorised), with `axial` not

@@ -26,6 +26,13 @@ impl Band {
         }
         b
     }
+    /// The stored entries, row by row (for a band, the 2 kd + 1 diagonals of each row).
+    pub fn data(&self) -> &[f64] {
+        &self.data
+    }
+    pub fn data_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
     pub fn n(&self) -> usize {
         self.n
     }
@@ -78,13 +85,17 @@ impl Band {
     }
     /// y = self · x.
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
-        let w = 2 * self.kd + 1;
-        let n = self.n;
-        for (i, yi) in y.iter_mut().enumerate().take(n) {
-            let lo = i.saturating_sub(self.kd);
-            let hi = (i + self.kd).min(n - 1);
-            let row = &self.data[i * w + (lo + self.kd - i)..i * w + (hi + self.kd - i) + 1];
-            *yi = dot(row, &x[lo..=hi]);
+        let (n, kd) = (self.n, self.kd);
+        let w = 2 * kd + 1;
+        for (i, (yi, row)) in y[..n].iter_mut().zip(self.data.chunks_exact(w)).enumerate() {
+            if i >= kd && i + kd < n {
+                // an interior row: all 2 kd + 1 diagonals against x[i − kd ..= i + kd]
+                *yi = row_dot(row, &x[i - kd..i + kd + 1]);
+            } else {
+                let lo = i.saturating_sub(kd);
+                let hi = (i + kd).min(n - 1);
+                *yi = dot(&row[lo + kd - i..hi + kd - i + 1], &x[lo..=hi]);
+            }
         }
     }
     /// Y = self · X for p vectors stored row by row (see [`BandLu::solve_rows`]); with
@@ -173,15 +184,17 @@ impl BandLu {
             }
             self.inv_pivot[k] = 1.0 / piv;
             let hi = (k + kd).min(n - 1);
-            for i in k + 1..=hi {
-                let ik = i * w + (k + kd - i);
-                let l = self.lu.data[ik] * self.inv_pivot[k];
-                self.lu.data[ik] = l;
+            // row k's entries right of the pivot, columns k+1..=hi, and below it rows
+            // k+1..=hi, whose entry (i, j) sits at i·w + j + kd − i
+            let (top, below) = self.lu.data.split_at_mut((k + 1) * w);
+            let pivot_row = &top[k * w + kd + 1..k * w + kd + 1 + (hi - k)];
+            for (r, row) in below.chunks_exact_mut(w).take(hi - k).enumerate() {
+                let i = k + 1 + r;
+                let ik = k + kd - i;
+                let l = row[ik] * self.inv_pivot[k];
+                row[ik] = l;
                 if l != 0.0 {
-                    for j in k + 1..=hi {
-                        let kj = self.lu.data[k * w + (j + kd - k)];
-                        self.lu.data[i * w + (j + kd - i)] -= l * kj;
-                    }
+                    row[ik + 1..ik + 1 + (hi - k)].iter_mut().zip(pivot_row).for_each(|(a, b)| *a -= l * b);
                 }
             }
         }
@@ -288,12 +301,28 @@ impl BandLu {
     }
 }
 
+/// Σ aᵢ bᵢ of two slices of the same length, in two accumulators of pairs (the products are
+/// summed in another order than [`dot`]'s).
+#[inline(always)]
+fn row_dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut s = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let mut tail = 0.0;
+    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
+        tail += x * y;
+    }
+    for (x, y) in ca.zip(cb) {
+        s[0] += x[0] * y[0];
+        s[1] += x[1] * y[1];
+        s[2] += x[2] * y[2];
+        s[3] += x[3] * y[3];
+    }
+    (s[0] + s[2]) + (s[1] + s[3]) + tail
+}
+
 impl Band {
     /// self = Σ aᵢ Bᵢ (all the same shape), without allocating.
     pub fn set_combination(&mut self, terms: &[(f64, &Band)]) {
-        self.data.iter_mut().for_each(|x| *x = 0.0);
-        for (a, b) in terms {
-            self.axpy(*a, b);
-        }
+        super::combine_into(&mut self.data, terms.len(), |t| (terms[t].0, &terms[t].1.data[..]));
     }
 }

@@ -13,6 +13,13 @@ impl Dense {
     pub fn zeros(n: usize) -> Dense {
         Dense { n, data: vec![0.0; n * n] }
     }
+    /// The stored entries, row by row (for a band, the 2 kd + 1 diagonals of each row).
+    pub fn data(&self) -> &[f64] {
+        &self.data
+    }
+    pub fn data_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
     pub fn n(&self) -> usize {
         self.n
     }
@@ -32,15 +39,11 @@ impl Dense {
         }
     }
     pub fn set_combination(&mut self, terms: &[(f64, &Dense)]) {
-        self.data.iter_mut().for_each(|x| *x = 0.0);
-        for (a, b) in terms {
-            self.axpy(*a, b);
-        }
+        super::combine_into(&mut self.data, terms.len(), |t| (terms[t].0, &terms[t].1.data[..]));
     }
     pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
         for (i, yi) in y.iter_mut().enumerate().take(self.n) {
-            let row = &self.data[i * self.n..(i + 1) * self.n];
-            *yi = row.iter().zip(x).map(|(a, b)| a * b).sum();
+            *yi = super::dot(&self.data[i * self.n..(i + 1) * self.n], &x[..self.n]);
         }
     }
 }
@@ -73,13 +76,13 @@ impl DenseLu {
             if !(piv.abs() > 1e-14 * scale) || !piv.is_finite() {
                 return Err(SingularPivot { index: k, value: piv });
             }
-            for i in k + 1..n {
-                let l = d[i * n + k] / piv;
-                d[i * n + k] = l;
+            let (top, below) = d.split_at_mut((k + 1) * n);
+            let pivot_row = &top[k * n + k + 1..];
+            for row in below.chunks_exact_mut(n) {
+                let l = row[k] / piv;
+                row[k] = l;
                 if l != 0.0 {
-                    for j in k + 1..n {
-                        d[i * n + j] -= l * d[k * n + j];
-                    }
+                    row[k + 1..].iter_mut().zip(pivot_row).for_each(|(a, b)| *a -= l * b);
                 }
             }
         }
@@ -92,18 +95,10 @@ impl DenseLu {
             x.swap(k, self.piv[k]);
         }
         for i in 0..n {
-            let mut acc = x[i];
-            for j in 0..i {
-                acc -= d[i * n + j] * x[j];
-            }
-            x[i] = acc;
+            x[i] -= super::dot(&d[i * n..i * n + i], &x[..i]);
         }
         for i in (0..n).rev() {
-            let mut acc = x[i];
-            for j in i + 1..n {
-                acc -= d[i * n + j] * x[j];
-            }
-            x[i] = acc / d[i * n + i];
+            x[i] = (x[i] - super::dot(&d[i * n + i + 1..(i + 1) * n], &x[i + 1..n])) / d[i * n + i];
         }
     }
 }

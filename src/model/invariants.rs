@@ -62,6 +62,19 @@ pub struct Invariants<M> {
     pub prestress: Vec<f64>,
 }
 
+/// K and G as short sums for the time step, where the motion changes at every internal step:
+/// K = K_s + Σₗ lₗ K_load,l + Σₖ cₖ Kₖ with Kₖ = K_geo,k (+ Pᵢⱼ for the 9 entries of Ã, which
+/// multiply both), 12 terms instead of 21; G = Σᵢ ωᵢ Gᵢ with Gᵢ = 2 (Pⱼₖ − Pₖⱼ) of the three
+/// independent entries of the antisymmetric ω̃, 3 terms instead of 9. The same K and G as
+/// [`Invariants::stiffness_into`] and [`Invariants::coupling_into`], summed in another order.
+#[derive(Clone, Debug)]
+pub struct MotionPieces<M> {
+    /// Kₖ per basis field k ([`super::hub::Field::basis`]).
+    pub field: Vec<M>,
+    /// Gᵢ per component of ω.
+    pub gyroscopic: Vec<M>,
+}
+
 impl<M: Matrix> Invariants<M> {
     /// K = K_s + Σ cₖ K_geo,k + Σ Ãᵢⱼ Pᵢⱼ for the motion, into `k` (no allocation).
     pub fn stiffness_into(&self, motion: &HubMotion, k: &mut M) {
@@ -88,6 +101,29 @@ impl<M: Matrix> Invariants<M> {
                 k.axpy(l, kl);
             }
         }
+    }
+
+    /// The pieces K and G are formed of in the time step ([`MotionPieces`]).
+    pub fn motion_pieces(&self) -> MotionPieces<M> {
+        let field = (0..N_FIELD_BASIS)
+            .map(|k| {
+                let mut q = self.k_geo[k].clone();
+                if k >= 3 {
+                    q.axpy(1.0, &self.p[k - 3]);
+                }
+                q
+            })
+            .collect();
+        // G = 2 Σ ω̃ᵢⱼ Pᵢⱼ with ω̃₂₁ = −ω̃₁₂ = ω₀, ω̃₀₂ = −ω̃₂₀ = ω₁, ω̃₁₀ = −ω̃₀₁ = ω₂
+        let gyroscopic = [(2, 1), (0, 2), (1, 0)]
+            .iter()
+            .map(|&(i, j)| {
+                let mut g = self.k_s.zeros_like();
+                g.set_combination(&[(2.0, &self.p[3 * i + j]), (-2.0, &self.p[3 * j + i])]);
+                g
+            })
+            .collect();
+        MotionPieces { field, gyroscopic }
     }
 
     /// Whether the stiffness depends on the station loads.

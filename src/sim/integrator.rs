@@ -2,17 +2,22 @@
 //!
 //! With spectral radius ρ∞ at infinite frequency: α_m = (2ρ∞ − 1)/(ρ∞ + 1),
 //! α_f = ρ∞/(ρ∞ + 1), γ = ½ − α_m + α_f, β = ¼(1 − α_m + α_f)². The iteration matrix
-//! S = (1 − α_m) M + (1 − α_f) γ h C + (1 − α_f) β h² K is factorised only when K, C or h
-//! change. A step does three matrix–vector products and one solve in preallocated storage.
+//! S = (1 − α_m) M + (1 − α_f) γ h C + (1 − α_f) β h² K is factorised when h changes or the
+//! motion and loads have drifted far enough from those of its factorisation to move it
+//! ([`super::drift`]); K, C and f are formed exactly at every change, so the residual is
+//! exact and the step solves for the change of acceleration from the last one (increment
+//! form, the same step when S is current). A step does three matrix–vector products and one
+//! solve in preallocated storage.
 //!
 //! The state (x, v, a) is kept apart from the scratch vectors, so that saving, restoring and
 //! serialising a state touch nothing else. K, C and the steady load come from the one
 //! evaluation of the invariants ([`Invariants`]); the integrator only holds their values.
 
+use super::drift::{power_estimate, Drift, Sensitivity};
 use super::soft::{Band, SoftModes};
-use crate::linalg::{tilde, Factor, Matrix, SingularPivot};
+use crate::linalg::{combine_into, tilde, Factor, Matrix, SingularPivot};
 use crate::model::hub::N_FIELD_BASIS;
-use crate::model::invariants::Invariants;
+use crate::model::invariants::{DampingTerm, Invariants, MotionPieces};
 use crate::model::HubMotion;
 use nalgebra::Vector3;
 
@@ -59,6 +64,8 @@ struct Scratch {
     r: Vec<f64>,
     t1: Vec<f64>,
     t2: Vec<f64>,
+    /// The residual of a correction ([`Core::step`]).
+    d: Vec<f64>,
 }
 
 /// The consistent acceleration of the outputs and the work vectors of its tangents, apart
@@ -77,8 +84,15 @@ struct OutputScratch {
 #[derive(Clone)]
 pub struct Core<M, F> {
     pub m: usize,
-    /// K of the hub motion alone, and K with the steady stress of the station loads.
-    k_motion: M,
+    /// The pieces K and G are formed of; K_s + Σ lₗ K_load,l of the current station loads
+    /// `loads` (empty where K does not depend on them); the current motion's field
+    /// coefficients and ω.
+    pieces: MotionPieces<M>,
+    k_base: M,
+    loads: Vec<f64>,
+    coef: [f64; N_FIELD_BASIS],
+    omega: Vector3<f64>,
+    /// K of the motion and the station loads.
     k: M,
     c: M,
     s: M,
@@ -93,6 +107,8 @@ pub struct Core<M, F> {
     saved: Coordinates,
     scratch: Scratch,
     out: OutputScratch,
+    /// What S was factorised for, and how far that may drift.
+    pub drift: Drift,
 }
 
 impl<M: Matrix, F: Factor<M>> Core<M, F> {
@@ -102,7 +118,11 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         mass_lu.factor_from(&inv.mass)?;
         Ok(Core {
             m,
-            k_motion: inv.mass.zeros_like(),
+            pieces: inv.motion_pieces(),
+            k_base: inv.k_s.clone(),
+            loads: vec![0.0; inv.k_load.len()],
+            coef: [0.0; N_FIELD_BASIS],
+            omega: Vector3::zeros(),
             k: inv.mass.zeros_like(),
             c: inv.mass.zeros_like(),
             s: inv.mass.zeros_like(),
@@ -112,8 +132,9 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             f: vec![0.0; m],
             state: Coordinates::zeros(m),
             saved: Coordinates::zeros(m),
-            scratch: Scratch { r: vec![0.0; m], t1: vec![0.0; m], t2: vec![0.0; m] },
+            scratch: Scratch { r: vec![0.0; m], t1: vec![0.0; m], t2: vec![0.0; m], d: vec![0.0; m] },
             out: OutputScratch { a: vec![0.0; m], t: vec![0.0; m], r_end: vec![0.0; m], a_end: vec![0.0; m] },
+            drift: Drift::new(inv.k_load.len()),
         })
     }
 
@@ -127,16 +148,44 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.state.copy_from(&self.saved);
     }
 
-    /// K of the motion alone, C = G + D and the steady load Q₀ of a hub motion.
+    /// C = G + D and the steady load Q₀ of a hub motion, and its field coefficients for K
+    /// ([`Self::form_stiffness`]).
     pub fn set_motion(&mut self, inv: &Invariants<M>, motion: &HubMotion) {
-        inv.stiffness_into(motion, &mut self.k_motion);
-        inv.coupling_into(&motion.omega, true, &mut self.c);
+        self.coef = motion.field().coefficients();
+        self.omega = motion.omega;
+        let g = &self.pieces.gyroscopic;
+        let d = match &inv.damping {
+            DampingTerm::Matrix(d) => (1.0, d),
+            _ => (0.0, &inv.k_s),
+        };
+        self.c.set_combination(&[(motion.omega[0], &g[0]), (motion.omega[1], &g[1]), (motion.omega[2], &g[2]), d]);
         inv.steady_load_into(motion, &mut self.f0);
     }
 
-    /// K of the motion (as last set) with the steady stress of the packed station loads.
-    pub fn set_stiffness(&mut self, inv: &Invariants<M>, loads: impl Iterator<Item = f64>) {
-        inv.add_load_stiffness(&self.k_motion, loads, &mut self.k);
+    /// K_s with the steady stress of the packed station loads, Σ lₗ K_load,l (where K depends
+    /// on them), the part of K the motion does not change.
+    pub fn set_load_stiffness(&mut self, inv: &Invariants<M>, loads: impl Iterator<Item = f64>) {
+        self.k_base.set_combination(&[(1.0, &inv.k_s)]);
+        for ((l, kl), kept) in loads.zip(&inv.k_load).zip(self.loads.iter_mut()) {
+            *kept = l;
+            if l != 0.0 {
+                self.k_base.axpy(l, kl);
+            }
+        }
+    }
+
+    /// K = K_s + Σ lₗ K_load,l + Σₖ cₖ Kₖ of the loads and motion as last set, in one pass.
+    pub fn form_stiffness(&mut self) {
+        let (base, field, coef) = (&self.k_base, &self.pieces.field, &self.coef);
+        combine_into(self.k.entries_mut(), 1 + N_FIELD_BASIS, |t| if t == 0 { (1.0, base.entries()) } else { (coef[t - 1], field[t - 1].entries()) });
+    }
+
+    /// Whether S must be factorised for step h under the current K and C: by the drift
+    /// tolerance while the motion moves from step to step (`moving`), at any change of K or C
+    /// when it holds still (a change of the held loads, say), where S will serve many steps
+    /// ([`super::drift`]).
+    pub fn stale(&self, h: f64, tolerance: f64, moving: bool) -> bool {
+        self.drift.stale(h, if moving { tolerance } else { 0.0 }, &self.coef, &self.omega, &self.loads)
     }
 
     /// f = Q₀ + Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and
@@ -146,11 +195,48 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         crate::linalg::add_columns(&mut self.f, columns, loads);
     }
 
-    /// Factorises S for the step h.
-    pub fn factor(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Result<(), SingularPivot> {
+    /// Factorises S for the step h under the current K and C and records what for. The
+    /// first time, estimates the pieces' sensitivities at h_max first ([`super::drift`]).
+    pub fn factor(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64, h_max: f64) -> Result<(), SingularPivot> {
+        self.drift.h = None;
+        if self.drift.sensitivity.is_none() {
+            self.factor_only(inv, p, h_max)?;
+            self.drift.sensitivity = Some(self.sensitivity(inv, p, h_max));
+        }
+        self.factor_only(inv, p, h)?;
+        self.drift.record(h, &self.coef, &self.omega, &self.loads);
+        Ok(())
+    }
+
+    fn factor_only(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Result<(), SingularPivot> {
         let terms = [(1.0 - p.am, &inv.mass), ((1.0 - p.af) * p.gamma * h, &self.c), ((1.0 - p.af) * p.beta * h * h, &self.k)];
         self.s.set_combination(&terms);
         self.lu.factor_from(&self.s)
+    }
+
+    /// νₚ ≈ ‖S⁻¹ sₚ Xₚ‖ of every piece, S factorised for h ([`super::drift`]); allocates once.
+    fn sensitivity(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Sensitivity {
+        let (sk, sg) = ((1.0 - p.af) * p.beta * h * h, (1.0 - p.af) * p.gamma * h);
+        let mut y = vec![0.0; self.m];
+        let mut work = vec![0.0; self.m];
+        let lu = &self.lu;
+        let mut nu = |x: &M, s: f64| {
+            s * power_estimate(&mut y, |y| {
+                x.mul_vec(y, &mut work);
+                lu.solve_in_place(&mut work);
+                y.copy_from_slice(&work);
+            })
+        };
+        let mut field = [0.0; N_FIELD_BASIS];
+        for (f, x) in field.iter_mut().zip(&self.pieces.field) {
+            *f = nu(x, sk);
+        }
+        let mut gyroscopic = [0.0; 3];
+        for (g, x) in gyroscopic.iter_mut().zip(&self.pieces.gyroscopic) {
+            *g = nu(x, sg);
+        }
+        let loads = inv.k_load.iter().map(|x| nu(x, sk)).collect();
+        Sensitivity { field, gyroscopic, loads }
     }
 
     /// x = K⁻¹ f, v = 0: the steady deflection under the current loads (the factor of S is
@@ -274,16 +360,19 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         soft.add_projection(Band::Feedthrough, &o.t, da);
     }
 
-    /// One step of length h (S factorised for h).
+    /// One step of length h (S factorised for h, perhaps at an earlier motion).
+    ///
+    /// In increment form: with the predictor a⁺ = a the generalised-α balance at the step's
+    /// α points, R = f − M a − C v_α − K x_α with x_α = x + (1 − α_f)(h v + ½ h² a) and
+    /// v_α = v + (1 − α_f) h a, is exact, and a⁺ = a + S⁻¹ R (the balance is linear in a⁺, so
+    /// with S current this is the step itself).
     pub fn step(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) {
-        let (am, af, g, b) = (p.am, p.af, p.gamma, p.beta);
+        let (af, g, b) = (p.af, p.gamma, p.beta);
         let (st, sc) = (&mut self.state, &mut self.scratch);
-        // x̃ = x + (1 − α_f)(h v + h²(½ − β) a), ṽ = v + (1 − α_f) h (1 − γ) a
         for i in 0..self.m {
-            sc.t1[i] = st.x[i] + (1.0 - af) * (h * st.v[i] + h * h * (0.5 - b) * st.a[i]);
-            sc.t2[i] = st.v[i] + (1.0 - af) * h * (1.0 - g) * st.a[i];
+            sc.t1[i] = st.x[i] + (1.0 - af) * (h * st.v[i] + 0.5 * h * h * st.a[i]);
+            sc.t2[i] = st.v[i] + (1.0 - af) * h * st.a[i];
         }
-        // r = f − α_m M a − C ṽ − K x̃
         self.k.mul_vec(&sc.t1, &mut sc.r);
         sc.t1.copy_from_slice(&sc.r);
         self.c.mul_vec(&sc.t2, &mut sc.r);
@@ -292,11 +381,30 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         }
         inv.mass.mul_vec(&st.a, &mut sc.r);
         for i in 0..self.m {
-            sc.r[i] = self.f[i] - am * sc.r[i] - sc.t1[i];
+            sc.r[i] = self.f[i] - sc.r[i] - sc.t1[i];
         }
-        self.lu.solve_in_place(&mut sc.r);
+        if self.drift.measure(&self.coef, &self.omega, &self.loads) > 0.0 {
+            // S₀ is not S: one modified-Newton correction, Δ += S₀⁻¹ (R − S Δ), which
+            // takes the unsatisfied balance from δS Δ to δS S₀⁻¹ δS Δ
+            sc.d.copy_from_slice(&sc.r);
+            self.lu.solve_in_place(&mut sc.r);
+            let (c1, c2) = ((1.0 - af) * g * h, (1.0 - af) * b * h * h);
+            inv.mass.mul_vec(&sc.r, &mut sc.t1);
+            self.c.mul_vec(&sc.r, &mut sc.t2);
+            for i in 0..self.m {
+                sc.d[i] -= (1.0 - p.am) * sc.t1[i] + c1 * sc.t2[i];
+            }
+            self.k.mul_vec(&sc.r, &mut sc.t1);
+            for i in 0..self.m {
+                sc.d[i] -= c2 * sc.t1[i];
+            }
+            self.lu.solve_in_place(&mut sc.d);
+            sc.r.iter_mut().zip(&sc.d).for_each(|(r, d)| *r += d);
+        } else {
+            self.lu.solve_in_place(&mut sc.r);
+        }
         for i in 0..self.m {
-            let an = sc.r[i];
+            let an = st.a[i] + sc.r[i];
             st.x[i] += h * st.v[i] + h * h * ((0.5 - b) * st.a[i] + b * an);
             st.v[i] += h * ((1.0 - g) * st.a[i] + g * an);
             st.a[i] = an;

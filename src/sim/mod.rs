@@ -6,6 +6,7 @@
 //! and station motion as precomputed linear maps of the integrator's coordinates.
 
 pub mod coupling;
+pub mod drift;
 pub mod integrator;
 pub mod options;
 pub mod outputs;

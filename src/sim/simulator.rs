@@ -12,6 +12,7 @@
 //! loads use the force summation (external loads minus the inertial resultant), evaluated
 //! through precomputed maps ([`super::outputs`]), which stays right with few modes.
 
+use super::drift::DEFAULT_REFACTOR_TOLERANCE;
 use super::integrator::{AlphaCoefficients, Core};
 use super::options::{DynamicsError, DynamicsOptions, Form, InitialState};
 use super::outputs::OutputMap;
@@ -72,9 +73,12 @@ pub struct Simulator {
     pub time: f64,
     /// The inputs K, C and the load were last evaluated for (None: not evaluated).
     assembled: Option<Inputs>,
-    /// Counts the evaluations of K; the iteration matrix was factorised for (count, h).
-    stiffness_version: u64,
-    factored: Option<(u64, f64)>,
+    /// How far the motion and loads may drift before the iteration matrix is factorised
+    /// again ([`super::drift`]), and the factorisations so far.
+    refactor_tolerance: f64,
+    factorisations: u64,
+    /// The motion changed at the last assembly (it moves from step to step).
+    moving: bool,
     /// The inputs held over the last step (or since the initialisation).
     inputs: Inputs,
     /// Scratch inputs of [`Simulator::step_varying`] (allocated once).
@@ -162,8 +166,9 @@ impl Simulator {
             out_map,
             time: 0.0,
             assembled: None,
-            stiffness_version: 0,
-            factored: None,
+            refactor_tolerance: DEFAULT_REFACTOR_TOLERANCE,
+            factorisations: 0,
+            moving: false,
             inputs: Inputs::new(ns, HubMotion::default()),
             varying: Inputs::new(ns, HubMotion::default()),
             tangent: vec![0.0; m_coords],
@@ -178,6 +183,22 @@ impl Simulator {
             model,
             options,
         })
+    }
+
+    /// The drift of the motion and loads beyond which the iteration matrix is factorised
+    /// again ([`super::drift`]); 0 factorises at every change of K or C (negative or not
+    /// finite: refused, the tolerance is left as it was).
+    pub fn set_refactor_tolerance(&mut self, tolerance: f64) -> Result<(), DynamicsError> {
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(DynamicsError::Input(format!("refactorisation tolerance must be finite and not negative, got {tolerance}")));
+        }
+        self.refactor_tolerance = tolerance;
+        Ok(())
+    }
+
+    /// Factorisations of the iteration matrix so far.
+    pub fn factorisations(&self) -> u64 {
+        self.factorisations
     }
 
     /// Number of integrator coordinates (n nodal DOFs or N modes).
@@ -202,12 +223,17 @@ impl Simulator {
     fn assemble(&mut self, inputs: &Inputs) {
         let motion_changed = self.assembled.as_ref().is_none_or(|a| a.motion != inputs.motion);
         let loads_changed = motion_changed || self.assembled.as_ref().is_none_or(|a| !a.same_loads(inputs));
+        let loads_differ = self.assembled.as_ref().is_none_or(|a| !a.same_loads(inputs));
+        let load_stiffness = (loads_differ && self.model.inv.load_dependent()) || self.assembled.is_none();
+        self.moving = motion_changed;
         if motion_changed {
             with_form!(self, core, inv, _b => core.set_motion(inv, &inputs.motion));
         }
-        if motion_changed || (loads_changed && self.model.inv.load_dependent()) {
-            with_form!(self, core, inv, _b => core.set_stiffness(inv, inputs.packed_loads()));
-            self.stiffness_version += 1;
+        if load_stiffness {
+            with_form!(self, core, inv, _b => core.set_load_stiffness(inv, inputs.packed_loads()));
+        }
+        if motion_changed || load_stiffness {
+            with_form!(self, core, _inv, _b => core.form_stiffness());
         }
         if loads_changed {
             with_form!(self, core, _inv, b => core.set_loads(b, inputs.packed_loads()));
@@ -223,7 +249,7 @@ impl Simulator {
         self.check_inputs(inputs)?;
         self.time = t0;
         self.assembled = None;
-        self.factored = None;
+        with_form!(self, core, _inv, _b => core.drift.h = None);
         self.assemble(inputs);
         let steady = self.options.initial == InitialState::Steady;
         let rest = &self.rest;
@@ -273,11 +299,11 @@ impl Simulator {
                 inputs_at(time + (k as f64 + 1.0 - p.af) * h, &mut buf);
                 self.check_inputs(&buf)?;
                 self.assemble(&buf);
-                let version = self.stiffness_version;
-                if !matches!(&self.factored, Some((v, hh)) if *v == version && *hh == h) {
-                    self.factored = None;
-                    with_form!(self, core, inv, _b => core.factor(inv, &p, h))?;
-                    self.factored = Some((version, h));
+                let (tolerance, h_max) = (self.refactor_tolerance, self.options.h_max);
+                let moving = self.moving;
+                if with_form!(self, core, _inv, _b => core.stale(h, tolerance, moving)) {
+                    with_form!(self, core, inv, _b => core.factor(inv, &p, h, h_max))?;
+                    self.factorisations += 1;
                 }
                 with_form!(self, core, inv, _b => core.step(inv, &p, h));
             }
@@ -300,8 +326,7 @@ impl Simulator {
             }
             Err(e) => {
                 self.varying = buf;
-                with_form!(self, core, _inv, _b => core.restore());
-                self.factored = None;
+                with_form!(self, core, _inv, _b => { core.restore(); core.drift.h = None });
                 Err(e)
             }
         }

@@ -1,0 +1,125 @@
+//! The iteration matrix factorised only when the motion has drifted (src/sim/drift.rs)
+//! against the exact per-step refactorisation (tolerance 0: S factorised at every change of
+//! K or C, the integrator before issue 22) under time-varying root motion: a 1/rev cyclic
+//! pitch, a varying shaft speed and a moving hub, with station loads that change at every
+//! communication step, on the default blade, nodal and modal. Every output channel agrees to
+//! 1e-6 of its peak over the run; the factorisations the frozen matrix saves are counted
+//! (the speed itself is in `bash packaging/bench`, not asserted here).
+
+use ffr_blade::model::Blade;
+use ffr_blade::sim::rotor::{self, AeroFrame, RotorInputs};
+use ffr_blade::sim::{DynamicsOptions, Form, Inputs, Simulator};
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+#[derive(Clone, Copy, Debug)]
+enum Scenario {
+    /// 2° of 1/rev cyclic pitch at the nominal speed.
+    Cyclic,
+    /// Ω(t) = Ω₀ (1 + 0.05 sin 2π·1.5 t), a governed shaft speed's swing, with its Ω̇ and ψ.
+    Speed,
+    /// The hub heaving and rolling at 3 Hz and 0.9 Hz: hub acceleration 2 m/s², a roll rate
+    /// of 0.05 rad/s amplitude, gravity on.
+    Hub,
+}
+
+fn rotor_inputs(s: Scenario, w0: f64, t: f64, r: &mut RotorInputs) {
+    *r = RotorInputs::steady(w0);
+    match s {
+        Scenario::Cyclic => {
+            let (amp, psi) = (2f64.to_radians(), w0 * t);
+            r.azimuth = psi;
+            r.pitch = amp * psi.sin();
+            r.pitch_rate = amp * w0 * psi.cos();
+            r.pitch_acc = -amp * w0 * w0 * psi.sin();
+        }
+        Scenario::Speed => {
+            let (e, nu) = (0.05, 2.0 * PI * 1.5);
+            r.speed = w0 * (1.0 + e * (nu * t).sin());
+            r.speed_dot = w0 * e * nu * (nu * t).cos();
+            r.azimuth = w0 * (t + e * (1.0 - (nu * t).cos()) / nu);
+        }
+        Scenario::Hub => {
+            let (nh, nr) = (2.0 * PI * 3.0, 2.0 * PI * 0.9);
+            r.azimuth = w0 * t;
+            r.hub_acc = Vector3::new(0.0, 0.0, 2.0 * (nh * t).sin());
+            r.hub_omega = Vector3::new(0.05 * (nr * t).sin(), 0.0, 0.0);
+            r.hub_omega_dot = Vector3::new(0.05 * nr * (nr * t).cos(), 0.0, 0.0);
+            r.gravity = Vector3::new(0.0, 0.0, -9.81);
+        }
+    }
+}
+
+/// Every output at each communication point of a 0.6 s run with 10 ms steps, and the
+/// factorisations it took.
+fn run(blade: &Blade, form: Form, s: Scenario, tolerance: f64) -> (Vec<Vec<f64>>, u64) {
+    let options = DynamicsOptions { form, ..Default::default() };
+    let mut sim = Simulator::new(blade, options).unwrap();
+    sim.set_refactor_tolerance(tolerance).unwrap();
+    let ns = sim.model.aero.station_count();
+    let w0 = blade.rotor.nominal_speed;
+    let time: Vec<f64> = (0..=60).map(|k| 0.01 * k as f64).collect();
+    let mut rows = Vec::new();
+    // station lift held over each communication step, changed at every point (as a master
+    // hands it), so K's load stiffness moves too
+    let lift = |t: f64, u: &mut Inputs| {
+        let k = (t / 0.01 + 1e-9).floor();
+        for (i, f) in u.aero_force.iter_mut().enumerate() {
+            *f = Vector3::new(0.0, 5.0 * i as f64, 60.0 * (i + 1) as f64 * (1.0 + 0.2 * (0.7 * k).sin()));
+        }
+    };
+    rotor::run(
+        &mut sim,
+        &blade.rotor,
+        &time,
+        AeroFrame::Root,
+        &mut |t, r, u| {
+            rotor_inputs(s, w0, t, r);
+            lift(t, u);
+        },
+        &mut |p| {
+            let o = p.outputs;
+            let mut row: Vec<f64> = [o.root_force, o.root_moment, o.tip_disp, o.tip_rot].iter().flat_map(|v| v.iter().copied()).collect();
+            row.extend(o.aero_disp.iter().chain(&o.aero_vel).chain(&o.aero_rot).flat_map(|v| v.iter().copied()));
+            row.extend(p.shaft.force.iter().chain(p.shaft.moment.iter()).copied());
+            rows.push(row);
+        },
+    )
+    .unwrap();
+    assert_eq!(rows[0].len(), 12 + 9 * ns + 6);
+    (rows, sim.factorisations())
+}
+
+fn check(form: Form, label: &str) {
+    let blade = ffr_blade::io::default_blade();
+    for s in [Scenario::Cyclic, Scenario::Speed, Scenario::Hub] {
+        let (exact, n_exact) = run(&blade, form, s, 0.0);
+        let tol = std::env::var("TOL").map(|t| t.parse().unwrap()).unwrap_or(ffr_blade::sim::drift::DEFAULT_REFACTOR_TOLERANCE);
+        let (frozen, n_frozen) = run(&blade, form, s, tol);
+        let mut worst: (f64, usize) = (0.0, 0);
+        for c in 0..exact[0].len() {
+            let peak = exact.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+            let diff = exact.iter().zip(&frozen).map(|(a, b)| (a[c] - b[c]).abs()).fold(0.0, f64::max);
+            if peak > 0.0 && diff / peak > worst.0 {
+                worst = (diff / peak, c);
+            }
+        }
+        println!("{label} {s:?}: factorisations {n_exact} exact, {n_frozen} frozen; worst output difference {:.2e} of its peak (channel {})", worst.0, worst.1);
+        if std::env::var_os("TOL").is_some() { continue; }
+        assert!(worst.0 <= 1e-6, "{label} {s:?}: channel {} differs by {:.2e} of its peak", worst.1, worst.0);
+        // every internal step of the exact run refactorises; the frozen one saves most
+        assert!(n_exact >= 590, "{label} {s:?}: the exact run factorised only {n_exact} times");
+        assert!(n_frozen * 2 <= n_exact, "{label} {s:?}: {n_frozen} factorisations of {n_exact}");
+    }
+}
+
+#[test]
+fn nodal_outputs_under_time_varying_motion_match_per_step_refactorisation() {
+    check(Form::Nodal, "nodal");
+}
+
+#[test]
+fn modal_outputs_under_time_varying_motion_match_per_step_refactorisation() {
+    let blade = ffr_blade::io::default_blade();
+    check(Form::Modal { modes: 20, reference_speed: blade.rotor.nominal_speed }, "modal");
+}
