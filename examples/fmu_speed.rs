@@ -88,7 +88,11 @@ fn main() {
     if let Ok(only) = std::env::var("FMU_SPEED_ONLY") {
         // one case for a profiler: cyclic-nodal, cyclic-modal, rotor-nodal, ...
         let (d, form) = only.split_once('-').unwrap_or((&only, "nodal"));
-        let drive = match d { "root" => Drive::Root, "rotor" => Drive::Rotor, _ => Drive::Cyclic };
+        let drive = match d {
+            "root" => Drive::Root,
+            "rotor" => Drive::Rotor,
+            _ => Drive::Cyclic,
+        };
         let r = run(form == "modal", 20, 1, drive);
         println!("{only}: {r:.0} times real time");
         return;

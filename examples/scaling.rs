@@ -81,6 +81,12 @@ fn main() {
         let b = blade.clone();
         Box::new(move || Simulator::new(&b, opts).map(|_| ()).map_err(|e| e.to_string()))
     });
+    timed("FMU setup, nodal form: model, soft modes, sensitivities, output maps", &[20, 80, 320], |n| {
+        blade.discretisation = Discretisation::Uniform(n);
+        let opts = DynamicsOptions { initial: InitialState::Steady, ..Default::default() };
+        let b = blade.clone();
+        Box::new(move || Simulator::new(&b, opts).map(|_| ()).map_err(|e| e.to_string()))
+    });
 }
 
 type Job = Box<dyn Fn() -> Result<(), String>>;

@@ -104,8 +104,13 @@ fn check(form: Form, label: &str) {
                 worst = (diff / peak, c);
             }
         }
-        println!("{label} {s:?}: factorisations {n_exact} exact, {n_frozen} frozen; worst output difference {:.2e} of its peak (channel {})", worst.0, worst.1);
-        if std::env::var_os("TOL").is_some() { continue; }
+        println!(
+            "{label} {s:?}: factorisations {n_exact} exact, {n_frozen} frozen; worst output difference {:.2e} of its peak (channel {})",
+            worst.0, worst.1
+        );
+        if std::env::var_os("TOL").is_some() {
+            continue;
+        }
         assert!(worst.0 <= 1e-6, "{label} {s:?}: channel {} differs by {:.2e} of its peak", worst.1, worst.0);
         // every internal step of the exact run refactorises; the frozen one saves most
         assert!(n_exact >= 590, "{label} {s:?}: the exact run factorised only {n_exact} times");

@@ -7,8 +7,9 @@
 //! where frequencies cross.
 
 use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind, Weighted};
+use crate::model::configuration::Configuration;
 use crate::model::mesh::Mesh;
-use crate::model::reference::{model_about, Reference};
+use crate::model::reference::{model_about, model_about_from, Reference};
 use crate::model::{dofs, steady_rotation, Blade, FfrModel, HubMotion, ModelOptions, Rotor};
 use std::collections::BTreeMap;
 
@@ -84,7 +85,7 @@ fn relabel(lines: &mut [Line], si: usize) {
 /// Campbell diagram of `count` lines over `speeds` (rad/s), every speed linearised about the
 /// one model (the undeformed blade, or any one reference).
 pub fn campbell(model: &FfrModel, rotor: &Rotor, speeds: &[f64], count: usize) -> Result<Campbell, ModalError> {
-    campbell_of(speeds, count, model.n, |si, wanted| {
+    campbell_of(speeds, count, model.n, |si, wanted, _: &mut ()| {
         let modes = modes_at(model, &steady_rotation(rotor, speeds[si]), wanted)?;
         let weighted = modes.iter().map(|m| Weighted::new(&model.inv.mass, &m.shape)).collect();
         Ok((modes, weighted))
@@ -109,9 +110,13 @@ pub fn campbell_about(
         return campbell(&model, &blade.rotor, speeds, count);
     }
     let n = dofs::number(Mesh::new(blade).nodes.len(), blade.root).1;
-    campbell_of(speeds, count, n, |si, wanted| {
+    // each worker's speeds are neighbours: the Newton solve of one starts from the shape of
+    // the one before
+    campbell_of(speeds, count, n, |si, wanted, previous: &mut Option<Configuration>| {
         let motion = steady_rotation(&blade.rotor, speeds[si]);
-        let model = model_about(blade, options, reference, &motion, loads).map_err(|e| ModalError::Reference(at_speed(speeds[si], &e)))?;
+        let model = model_about_from(blade, options, reference, &motion, loads, previous.as_ref())
+            .map_err(|e| ModalError::Reference(at_speed(speeds[si], &e)))?;
+        *previous = model.reference.as_ref().map(|r| r.configuration.clone());
         let modes = modes_at(&model, &motion, wanted)?;
         let weighted = modes.iter().map(|m| Weighted::new(&model.inv.mass, &m.shape)).collect();
         Ok((modes, weighted))
@@ -127,14 +132,22 @@ type SpeedModes = Result<(Vec<Mode>, Vec<Weighted>), ModalError>;
 
 /// The diagram from `solve`, which gives the modes of each speed: the speeds solved on all
 /// cores, then tracked sequentially.
-fn campbell_of(speeds: &[f64], count: usize, n: usize, solve: impl Fn(usize, usize) -> SpeedModes + Sync) -> Result<Campbell, ModalError> {
+/// `solve(si, wanted, state)` carries `state` from one speed to the next a worker solves (its
+/// speeds are contiguous and in order).
+fn campbell_of<S: Default>(
+    speeds: &[f64],
+    count: usize,
+    n: usize,
+    solve: impl Fn(usize, usize, &mut S) -> SpeedModes + Sync,
+) -> Result<Campbell, ModalError> {
     let extra = (count / 2).clamp(3, 4);
     let workers = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(speeds.len().max(1));
-    let solve = |si: usize| solve(si, if si == 0 { count } else { (count + extra).min(n.max(count)) });
+    let solve = |si: usize, state: &mut S| solve(si, if si == 0 { count } else { (count + extra).min(n.max(count)) }, state);
     let mut all: Vec<Option<SpeedModes>> = (0..speeds.len()).map(|_| None).collect();
     if workers <= 1 {
+        let mut state = S::default();
         for (si, slot) in all.iter_mut().enumerate() {
-            *slot = Some(solve(si));
+            *slot = Some(solve(si, &mut state));
         }
     } else {
         std::thread::scope(|scope| {
@@ -143,8 +156,9 @@ fn campbell_of(speeds: &[f64], count: usize, n: usize, solve: impl Fn(usize, usi
             for (c, chunk) in chunks {
                 let solve = &solve;
                 scope.spawn(move || {
+                    let mut state = S::default();
                     for (k, slot) in chunk.iter_mut().enumerate() {
-                        *slot = Some(solve(c * per + k));
+                        *slot = Some(solve(c * per + k, &mut state));
                     }
                 });
             }

@@ -379,6 +379,12 @@ fn run_campbell(
         let options = ModelOptions { projection: *p, geometric_stiffness: m.geometric_stiffness };
         let loads = steady_loads(&blade, m)?;
         let c = campbell_about(&blade, options, m.reference, &loads, &speeds, m.modes).map_err(|e| format!("{}: {e}", blade.name))?;
+        // the undeformed blade's model is the same at every speed: built once for the checks
+        let checked = if Some(p) == projections.first() && m.reference == Reference::Undeformed {
+            Some(model(&blade, *p, m, nominal)?)
+        } else {
+            None
+        };
         for (si, w) in c.speeds.iter().enumerate() {
             let unstable: Vec<String> = c
                 .lines
@@ -391,9 +397,8 @@ fn run_campbell(
                 .collect();
             // the steady deflection does not depend on the projection's Campbell lines: once
             // (about a deflected reference it is zero at every speed: its own)
-            if Some(p) == projections.first() && m.reference == Reference::Undeformed {
-                let (fm, external) = model(&blade, *p, m, *w)?;
-                warn_linearisation(&fm, external.as_deref(), &blade.rotor, *w, &unstable);
+            if let Some((fm, external)) = &checked {
+                warn_linearisation(fm, external.as_deref(), &blade.rotor, *w, &unstable);
             } else {
                 warn_linearisation_modes(*w, &unstable);
             }

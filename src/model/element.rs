@@ -253,11 +253,17 @@ pub fn shape_global(local: &Mat6x12, r: &Matrix3<f64>) -> Mat6x12 {
 
 /// Transforms a local 12×12 matrix to the root frame: Tᵀ K T with T = diag(Rᵀ, Rᵀ, Rᵀ, Rᵀ).
 pub fn matrix_global(local: &Mat12, r: &Matrix3<f64>) -> Mat12 {
-    let mut t = Mat12::zeros();
-    for blk in 0..4 {
-        t.fixed_view_mut::<3, 3>(3 * blk, 3 * blk).copy_from(&r.transpose());
+    // T = diag(Rᵀ, Rᵀ, Rᵀ, Rᵀ) is block diagonal: (Tᵀ K T)_ab = R K_ab Rᵀ per 3 × 3 block,
+    // a quarter of the work of the full 12 × 12 products
+    let mut out = Mat12::zeros();
+    let rt = r.transpose();
+    for a in 0..4 {
+        for b in 0..4 {
+            let block: Matrix3<f64> = local.fixed_view::<3, 3>(3 * a, 3 * b).into_owned();
+            out.fixed_view_mut::<3, 3>(3 * a, 3 * b).copy_from(&(r * block * rt));
+        }
     }
-    t.transpose() * local * t
+    out
 }
 
 pub type Vec12 = SVector<f64, 12>;

@@ -45,6 +45,15 @@ pub struct ModelOptions {
     pub geometric_stiffness: GeometricStiffness,
 }
 
+/// Whether a model assembles the geometric stiffness of its station loads (K_load, one matrix
+/// per packed load value): the time integration and an analysis about steady station loads
+/// need it; without it the model's stiffness ignores the station loads' steady stress.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadStiffness {
+    Build,
+    Skip,
+}
+
 /// One mass sample: a Gauss point of an element (weights w·l) or a concentrated mass.
 #[derive(Clone, Debug)]
 pub(crate) struct MassSample {
@@ -104,6 +113,12 @@ impl FfrModel {
     /// configuration of it ([`Mesh::deformed`]), stress-free: [`super::reference`] adds the
     /// prestress and the reference shape of a deflected reference.
     pub fn on_mesh(blade: &Blade, options: ModelOptions, mesh: Mesh) -> FfrModel {
+        FfrModel::on_mesh_with(blade, options, mesh, LoadStiffness::Build)
+    }
+
+    /// [`Self::on_mesh`], with the station loads' geometric stiffness K_load only where asked:
+    /// an analysis without station loads never reads it, and it is a third of the set-up.
+    pub fn on_mesh_with(blade: &Blade, options: ModelOptions, mesh: Mesh, load_stiffness: LoadStiffness) -> FfrModel {
         let nn = mesh.nodes.len();
         let (dof, n) = dofs::number(nn, blade.root);
         let aero = AeroModel::new(&Assembly { mesh: &mesh, dof: &dof, n, projection: options.projection }, &blade.aero);
@@ -142,12 +157,33 @@ impl FfrModel {
             let unit = UnitResultants::new(&model.mesh, options.geometric_stiffness);
             let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();
             model.inv.k_geo = model.geometric_of_fields(&basis, &unit);
-            model.inv.k_load = model.aero.load_stiffness(&model.assembly(), &unit);
+            if load_stiffness == LoadStiffness::Build {
+                model.inv.k_load = model.aero.load_stiffness(&model.assembly(), &unit);
+            }
         }
         // the damping model of the beam's own K_s, then the hinges' discrete springs and dampers
         model.inv.damping = super::damping::damping(&blade.damping, &model.inv.k_s, &model.inv.mass);
         model.add_hinges();
         model
+    }
+
+    /// The aero stations' frames on `mesh` (those a model on it would have), without the
+    /// model.
+    pub fn station_frames_on(blade: &Blade, options: ModelOptions, mesh: &Mesh) -> Vec<super::loads::StationFrame> {
+        let (dof, n) = dofs::number(mesh.nodes.len(), blade.root);
+        let aero = AeroModel::new(&Assembly { mesh, dof: &dof, n, projection: options.projection }, &blade.aero);
+        (0..aero.station_count()).map(|j| aero.station_frame(j)).collect()
+    }
+
+    /// The model with the station loads' geometric stiffness K_load, assembled now where it was
+    /// skipped ([`LoadStiffness::Skip`]); unchanged where it is there or not modelled.
+    pub fn with_load_stiffness(mut self) -> FfrModel {
+        let choice = self.options.geometric_stiffness;
+        if self.inv.k_load.is_empty() && choice.includes_stress() {
+            let unit = UnitResultants::new(&self.mesh, choice);
+            self.inv.k_load = self.aero.load_stiffness(&self.assembly(), &unit);
+        }
+        self
     }
 
     /// The root hinges' springs on K_s and dampers on the damping term, at the free DOFs of
@@ -401,6 +437,9 @@ impl FfrModel {
         }
         if !loads.iter().all(|x| x.is_finite()) {
             return Err("steady aero loads must be finite".into());
+        }
+        if self.inv.k_load.is_empty() && self.options.geometric_stiffness.includes_stress() && loads.iter().any(|x| *x != 0.0) {
+            return Err("the model was built without the station loads' geometric stiffness (LoadStiffness::Skip)".into());
         }
         self.steady_loads = loads;
         Ok(())

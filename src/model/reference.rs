@@ -18,7 +18,7 @@
 use super::blade::{Blade, RootCondition};
 use super::configuration::{Configuration, ReferenceShape};
 use super::element::Vec12;
-use super::ffr::{FfrModel, ModelOptions};
+use super::ffr::{FfrModel, LoadStiffness, ModelOptions};
 use super::hub::HubMotion;
 use super::mesh::Mesh;
 use crate::linalg::band::BandLu;
@@ -106,15 +106,31 @@ pub fn model_about(
     motion: &HubMotion,
     loads: &[f64],
 ) -> Result<FfrModel, ReferenceError> {
+    model_about_from(blade, options, choice, motion, loads, None)
+}
+
+/// [`model_about`] with the Newton solve of a deflected reference started from `start` (a
+/// neighbouring speed's converged configuration, say) instead of the undeformed blade. The
+/// station loads' geometric stiffness is assembled only where there are station loads (an
+/// analysis never reads it otherwise).
+pub fn model_about_from(
+    blade: &Blade,
+    options: ModelOptions,
+    choice: Reference,
+    motion: &HubMotion,
+    loads: &[f64],
+    start: Option<&Configuration>,
+) -> Result<FfrModel, ReferenceError> {
+    let load_stiffness = if loads.is_empty() { LoadStiffness::Skip } else { LoadStiffness::Build };
     match choice {
         Reference::Undeformed => {
-            let mut model = FfrModel::new(blade, options);
+            let mut model = FfrModel::on_mesh_with(blade, options, Mesh::new(blade), load_stiffness);
             if !loads.is_empty() {
                 model.set_steady_loads(loads.to_vec()).map_err(ReferenceError::Loads)?;
             }
             Ok(model)
         }
-        Reference::Deflected => steady_reference(blade, options, motion, loads),
+        Reference::Deflected => steady_reference_from(blade, options, motion, loads, start, load_stiffness),
     }
 }
 
@@ -122,10 +138,29 @@ pub fn model_about(
 /// motion and station loads and returns the model built on that shape, with its prestress
 /// and reference shape set (module documentation).
 pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion, loads: &[f64]) -> Result<FfrModel, ReferenceError> {
+    steady_reference_from(blade, options, motion, loads, None, LoadStiffness::Build)
+}
+
+/// [`steady_reference`] from the configuration `start` (None: the undeformed blade), the
+/// returned model with the station loads' geometric stiffness as `load_stiffness` says (the
+/// iterates have it only where there are station loads, whose stiffness is in the tangent).
+pub fn steady_reference_from(
+    blade: &Blade,
+    options: ModelOptions,
+    motion: &HubMotion,
+    loads: &[f64],
+    start: Option<&Configuration>,
+    load_stiffness: LoadStiffness,
+) -> Result<FfrModel, ReferenceError> {
     let mesh0 = Mesh::new(blade);
-    let mut config = Configuration::undeformed(&mesh0);
-    let mut model = FfrModel::on_mesh(blade, options, mesh0.clone());
-    let undeformed_stations: Vec<_> = (0..model.aero.station_count()).map(|j| model.aero.station_frame(j)).collect();
+    let iterates = if loads.is_empty() { LoadStiffness::Skip } else { LoadStiffness::Build };
+    let mut config = match start {
+        Some(c) if c.pos.len() == mesh0.nodes.len() => c.clone(),
+        _ => Configuration::undeformed(&mesh0),
+    };
+    let first_mesh = if start.is_some() { mesh0.deformed(&config) } else { mesh0.clone() };
+    let mut model = FfrModel::on_mesh_with(blade, options, first_mesh, iterates);
+    let undeformed_stations = FfrModel::station_frames_on(blade, options, &mesh0);
     let length = mesh0.length;
     let mut residual = f64::INFINITY;
     let mut last_step = f64::INFINITY;
@@ -156,6 +191,9 @@ pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion
                     Err(_) => return Err(ReferenceError::Unstable { iteration, negative_pivots: 0 }),
                 }
             }
+            if load_stiffness == LoadStiffness::Build {
+                model = model.with_load_stiffness();
+            }
             return Ok(finish(model, config, external, undeformed_stations, iteration, residual, &mesh0));
         }
         if iteration == MAX_ITERATIONS {
@@ -183,7 +221,7 @@ pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion
             let (du, dth) = model.node_motion(&r, k);
             config.advance(k, scale * du, scale * dth);
         }
-        model = FfrModel::on_mesh(blade, options, mesh0.deformed(&config));
+        model = FfrModel::on_mesh_with(blade, options, mesh0.deformed(&config), iterates);
         last_step = scale * largest;
     }
     Err(ReferenceError::NotConverged { iterations: MAX_ITERATIONS, residual })

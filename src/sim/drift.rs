@@ -33,17 +33,15 @@ pub struct Drift {
     coef: [f64; N_FIELD_BASIS],
     omega: Vector3<f64>,
     loads: Vec<f64>,
-    /// νₚ for the field pieces, the gyroscopic pieces and the load pieces (None: not yet
-    /// estimated).
+    /// νₚ for the field pieces and the gyroscopic pieces (None: not yet estimated).
     pub sensitivity: Option<Sensitivity>,
 }
 
-/// νₚ per piece ([`Drift`]).
+/// νₚ per piece of the motion ([`Drift`]).
 #[derive(Clone, Debug)]
 pub struct Sensitivity {
     pub field: [f64; N_FIELD_BASIS],
     pub gyroscopic: [f64; 3],
-    pub loads: Vec<f64>,
 }
 
 impl Drift {
@@ -66,8 +64,13 @@ impl Drift {
         let Some(nu) = &self.sensitivity else {
             return f64::INFINITY;
         };
+        // the station loads are held over a communication step, at whose start S is made
+        // current: a change within one (inputs interpolated over the step) factorises again
+        if loads != &self.loads[..] {
+            return f64::INFINITY;
+        }
         let weigh = |a: &[f64], b: &[f64], w: &[f64]| -> f64 { a.iter().zip(b).zip(w).map(|((x, y), w)| (x - y).abs() * w).sum() };
-        weigh(coef, &self.coef, &nu.field) + weigh(omega.as_slice(), self.omega.as_slice(), &nu.gyroscopic) + weigh(loads, &self.loads, &nu.loads)
+        weigh(coef, &self.coef, &nu.field) + weigh(omega.as_slice(), self.omega.as_slice(), &nu.gyroscopic)
     }
 
     /// Whether S must be factorised for step h at these inputs: none valid, another h, or ρ

@@ -100,7 +100,8 @@ pub struct Core<M, F> {
     mass_lu: F,
     /// Steady load Q₀ of the current motion.
     f0: Vec<f64>,
-    /// Total load f = Q₀ + B loads.
+    /// The station loads' part B loads, and the total load f = Q₀ + B loads.
+    f_loads: Vec<f64>,
     f: Vec<f64>,
     pub state: Coordinates,
     /// A copy of the state to return to when a step fails.
@@ -129,6 +130,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             lu: F::for_matrix(&inv.mass),
             mass_lu,
             f0: vec![0.0; m],
+            f_loads: vec![0.0; m],
             f: vec![0.0; m],
             state: Coordinates::zeros(m),
             saved: Coordinates::zeros(m),
@@ -177,7 +179,13 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// K = K_s + Σ lₗ K_load,l + Σₖ cₖ Kₖ of the loads and motion as last set, in one pass.
     pub fn form_stiffness(&mut self) {
         let (base, field, coef) = (&self.k_base, &self.pieces.field, &self.coef);
-        combine_into(self.k.entries_mut(), 1 + N_FIELD_BASIS, |t| if t == 0 { (1.0, base.entries()) } else { (coef[t - 1], field[t - 1].entries()) });
+        combine_into(self.k.entries_mut(), 1 + N_FIELD_BASIS, |t| {
+            if t == 0 {
+                (1.0, base.entries())
+            } else {
+                (coef[t - 1], field[t - 1].entries())
+            }
+        });
     }
 
     /// Whether S must be factorised for step h under the current K and C: by the drift
@@ -188,21 +196,23 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.drift.stale(h, if moving { tolerance } else { 0.0 }, &self.coef, &self.omega, &self.loads)
     }
 
-    /// f = Q₀ + Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and
-    /// their values.
+    /// Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and their
+    /// values: the station loads' part of f, kept apart from Q₀, which the motion changes.
     pub fn set_loads(&mut self, columns: &[f64], loads: impl Iterator<Item = f64>) {
-        self.f.copy_from_slice(&self.f0);
-        crate::linalg::add_columns(&mut self.f, columns, loads);
+        self.f_loads.iter_mut().for_each(|x| *x = 0.0);
+        crate::linalg::add_columns(&mut self.f_loads, columns, loads);
     }
 
-    /// Factorises S for the step h under the current K and C and records what for. The
-    /// first time, estimates the pieces' sensitivities at h_max first ([`super::drift`]).
-    pub fn factor(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64, h_max: f64) -> Result<(), SingularPivot> {
-        self.drift.h = None;
-        if self.drift.sensitivity.is_none() {
-            self.factor_only(inv, p, h_max)?;
-            self.drift.sensitivity = Some(self.sensitivity(inv, p, h_max));
+    /// f = Q₀ + Σ loadᵢ bᵢ of the motion and loads as last set.
+    pub fn total_load(&mut self) {
+        for ((f, q), l) in self.f.iter_mut().zip(&self.f0).zip(&self.f_loads) {
+            *f = q + l;
         }
+    }
+
+    /// Factorises S for the step h under the current K and C and records what for.
+    pub fn factor(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Result<(), SingularPivot> {
+        self.drift.h = None;
         self.factor_only(inv, p, h)?;
         self.drift.record(h, &self.coef, &self.omega, &self.loads);
         Ok(())
@@ -214,17 +224,28 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.lu.factor_from(&self.s)
     }
 
-    /// νₚ ≈ ‖S⁻¹ sₚ Xₚ‖ of every piece, S factorised for h ([`super::drift`]); allocates once.
-    fn sensitivity(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Sensitivity {
+    /// Estimates every piece's sensitivity νₚ ≈ ‖S⁻¹ sₚ Xₚ‖ with S of the motion `reference`,
+    /// no station loads and step h ([`super::drift`]): once, at set-up, so that when S is
+    /// factorised again depends on the run's inputs alone. Leaves no factorisation valid
+    /// and K, C, f to be assembled again.
+    pub fn estimate_sensitivity(
+        &mut self,
+        inv: &Invariants<M>,
+        p: &AlphaCoefficients,
+        h: f64,
+        reference: &HubMotion,
+    ) -> Result<(), SingularPivot> {
+        self.set_motion(inv, reference);
+        self.set_load_stiffness(inv, std::iter::repeat(0.0));
+        self.form_stiffness();
+        self.factor_only(inv, p, h)?;
         let (sk, sg) = ((1.0 - p.af) * p.beta * h * h, (1.0 - p.af) * p.gamma * h);
-        let mut y = vec![0.0; self.m];
-        let mut work = vec![0.0; self.m];
-        let lu = &self.lu;
+        let (y, work, lu) = (&mut self.scratch.t1, &mut self.scratch.t2, &self.lu);
         let mut nu = |x: &M, s: f64| {
-            s * power_estimate(&mut y, |y| {
-                x.mul_vec(y, &mut work);
-                lu.solve_in_place(&mut work);
-                y.copy_from_slice(&work);
+            s * power_estimate(y, |y| {
+                x.mul_vec(y, work);
+                lu.solve_in_place(work);
+                y.copy_from_slice(work);
             })
         };
         let mut field = [0.0; N_FIELD_BASIS];
@@ -235,8 +256,9 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         for (g, x) in gyroscopic.iter_mut().zip(&self.pieces.gyroscopic) {
             *g = nu(x, sg);
         }
-        let loads = inv.k_load.iter().map(|x| nu(x, sk)).collect();
-        Sensitivity { field, gyroscopic, loads }
+        self.drift.sensitivity = Some(Sensitivity { field, gyroscopic });
+        self.drift.h = None;
+        Ok(())
     }
 
     /// x = K⁻¹ f, v = 0: the steady deflection under the current loads (the factor of S is

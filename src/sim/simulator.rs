@@ -145,6 +145,14 @@ impl Simulator {
                 (Backend::Modal { core, reduced, b }, out_map, soft)
             }
         };
+        // the pieces' sensitivities for the drift tolerance, at the nominal speed
+        let mut backend = backend;
+        let params = AlphaCoefficients::new(options.rho_inf);
+        let nominal = steady_rotation(rotor, rotor.nominal_speed);
+        match &mut backend {
+            Backend::Nodal(core) => core.estimate_sensitivity(&model.inv, &params, options.h_max, &nominal)?,
+            Backend::Modal { core, reduced, .. } => core.estimate_sensitivity(&reduced.inv, &params, options.h_max, &nominal)?,
+        }
         let m_coords = match &backend {
             Backend::Nodal(c) => c.m,
             Backend::Modal { core, .. } => core.m,
@@ -161,7 +169,7 @@ impl Simulator {
             }
         };
         Ok(Simulator {
-            params: AlphaCoefficients::new(options.rho_inf),
+            params,
             backend,
             out_map,
             time: 0.0,
@@ -222,9 +230,8 @@ impl Simulator {
     /// Brings K, C and f up to date with the inputs, recomputing only what changed.
     fn assemble(&mut self, inputs: &Inputs) {
         let motion_changed = self.assembled.as_ref().is_none_or(|a| a.motion != inputs.motion);
-        let loads_changed = motion_changed || self.assembled.as_ref().is_none_or(|a| !a.same_loads(inputs));
-        let loads_differ = self.assembled.as_ref().is_none_or(|a| !a.same_loads(inputs));
-        let load_stiffness = (loads_differ && self.model.inv.load_dependent()) || self.assembled.is_none();
+        let loads_changed = self.assembled.as_ref().is_none_or(|a| !a.same_loads(inputs));
+        let load_stiffness = (loads_changed && self.model.inv.load_dependent()) || self.assembled.is_none();
         self.moving = motion_changed;
         if motion_changed {
             with_form!(self, core, inv, _b => core.set_motion(inv, &inputs.motion));
@@ -237,6 +244,9 @@ impl Simulator {
         }
         if loads_changed {
             with_form!(self, core, _inv, b => core.set_loads(b, inputs.packed_loads()));
+        }
+        if motion_changed || loads_changed {
+            with_form!(self, core, _inv, _b => core.total_load());
         }
         match &mut self.assembled {
             Some(a) => a.copy_from(inputs),
@@ -299,10 +309,13 @@ impl Simulator {
                 inputs_at(time + (k as f64 + 1.0 - p.af) * h, &mut buf);
                 self.check_inputs(&buf)?;
                 self.assemble(&buf);
-                let (tolerance, h_max) = (self.refactor_tolerance, self.options.h_max);
+                // S current at the start of every communication step, so that a step's
+                // result depends on its state and inputs alone (a state set or restored
+                // between steps is continued exactly as the run it came from)
+                let tolerance = if k == 0 { 0.0 } else { self.refactor_tolerance };
                 let moving = self.moving;
                 if with_form!(self, core, _inv, _b => core.stale(h, tolerance, moving)) {
-                    with_form!(self, core, inv, _b => core.factor(inv, &p, h, h_max))?;
+                    with_form!(self, core, inv, _b => core.factor(inv, &p, h))?;
                     self.factorisations += 1;
                 }
                 with_form!(self, core, inv, _b => core.step(inv, &p, h));
@@ -378,6 +391,7 @@ impl Simulator {
         s.a.copy_from_slice(a);
         self.time = time;
         self.end_valid = false;
+        with_form!(self, core, _inv, _b => core.drift.h = None);
         Ok(())
     }
 
