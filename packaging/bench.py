@@ -2,6 +2,7 @@
 import contextlib
 import io
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -48,6 +49,58 @@ def read(path, col):
     return {k: sorted(v) for k, v in rows.items()}
 
 
+def refined_deck(tmp, elements):
+    """The uniform-blade deck (tests/fixtures/bmodes/01_uniform_blade) with `elements` equal
+    elements: pyBModes takes its mesh from the deck."""
+    src = os.path.join(ROOT, "tests", "fixtures", "bmodes", "01_uniform_blade")
+    out = os.path.join(tmp, "uniform_%d" % elements)
+    os.makedirs(out, exist_ok=True)
+    shutil.copy(os.path.join(src, "uniform_blade_sec_props.dat"), out)
+    lines = []
+    for line in open(os.path.join(src, "uniform_blade.bmi")):
+        if "nselt:" in line:
+            line = "%d        nselt:     number of beam elements (-)\n" % elements
+        elif line.startswith("0.00 0.05"):
+            line = " ".join("%.8f" % (k / elements) for k in range(elements + 1)) + "\n"
+        lines.append(line)
+    deck = os.path.join(out, "uniform_blade.bmi")
+    open(deck, "w").write("".join(lines))
+    return deck
+
+
+def first_six(path, col="frequency_hz"):
+    return {k: v[:6] for k, v in read(path, col).items()}
+
+
+def campbell_against_pybmodes(tmp, script):
+    """Issue 22's Campbell bar: the uniform blade, 13 speeds 0-20 rpm x 8 modes, ours at 60
+    elements (deflected reference, the default, and undeformed, the problem pyBModes solves)
+    against pyBModes at 120, whole process; each one's largest error of the first six
+    frequencies against the converged answer (ours at 480 elements, undeformed)."""
+    top, n, modes = 20.0, 13, 8
+    deck60 = os.path.join(ROOT, "tests", "fixtures", "bmodes", "01_uniform_blade", "uniform_blade.bmi")
+    deck120 = refined_deck(tmp, 120)
+    env1 = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    conv = os.path.join(tmp, "conv.csv")
+    subprocess.run([CLI, "campbell", deck60, "--elements", "480", "--reference", "undeformed", "--rpm", "0:%r:%d" % (top, n), "--modes", str(modes), "--csv", conv], check=True, capture_output=True)
+    converged = first_six(conv)
+    py_csv = os.path.join(tmp, "py120.csv")
+    py = timed([sys.executable, script, deck120, repr(top), str(n), str(modes), py_csv], env=env1)
+
+    def error(path):
+        got = first_six(path)
+        return max(abs(x - y) / y for rpm in converged for x, y in zip(got[min(got, key=lambda k: abs(k - rpm))], converged[rpm]))
+
+    rows = []
+    for ref in ("deflected", "undeformed"):
+        ours_csv = os.path.join(tmp, "ours60_%s.csv" % ref)
+        ours = timed([CLI, "campbell", deck60, "--elements", "60", "--reference", ref, "--rpm", "0:%r:%d" % (top, n), "--modes", str(modes), "--csv", ours_csv])
+        rows.append((ref, ours, error(ours_csv)))
+    for ref, ours, err in rows:
+        print("| Campbell, uniform blade, 13 speeds x 8 modes, ours 60 elements (%s reference) against pyBModes 120 | %.1f / %.1f / %.1f ms (first 6 frequencies within %.1e of converged) | pyBModes %.0f / %.0f / %.0f ms (within %.1e) | %.1fx faster |" % (
+            ref, 1e3 * ours[0], 1e3 * ours[1], 1e3 * ours[2], err, 1e3 * py[0], 1e3 * py[1], 1e3 * py[2], error(py_csv), py[1] / ours[1]))
+
+
 def main():
     tmp = tempfile.mkdtemp()
     top, n, modes = 114.59156, 13, 10  # 0..12 rad/s, the Wright table's range
@@ -69,6 +122,7 @@ def main():
     print("| Campbell, Wright deck, 13 speeds x 10 modes, 20 elements | %.1f / %.1f / %.1f ms | pyBModes %.0f / %.0f / %.0f ms | %.1fx faster |" % (
         1e3 * ours[0], 1e3 * ours[1], 1e3 * ours[2], 1e3 * py[0], 1e3 * py[1], 1e3 * py[2], py[1] / ours[1]))
     print("| first 6 frequencies, every speed, same deck and mesh | max difference %.2e relative to pyBModes (ours includes Coriolis coupling and rotary inertia, pyBModes neither) | | |" % worst)
+    campbell_against_pybmodes(tmp, script)
     # the FMU under fmpy: wall time per simulated second, and the share of it spent inside
     # the FMU's C functions (timed around every call fmpy makes to doStep/setReal/getReal;
     # includes ctypes' own marshalling, so it is an upper bound of the FMU's share)

@@ -94,8 +94,7 @@ fn check(form: Form, label: &str) {
     let blade = ffr_blade::io::default_blade();
     for s in [Scenario::Cyclic, Scenario::Speed, Scenario::Hub] {
         let (exact, n_exact) = run(&blade, form, s, 0.0);
-        let tol = std::env::var("TOL").map(|t| t.parse().unwrap()).unwrap_or(ffr_blade::sim::drift::DEFAULT_REFACTOR_TOLERANCE);
-        let (frozen, n_frozen) = run(&blade, form, s, tol);
+        let (frozen, n_frozen) = run(&blade, form, s, ffr_blade::sim::drift::DEFAULT_REFACTOR_TOLERANCE);
         let mut worst: (f64, usize) = (0.0, 0);
         for c in 0..exact[0].len() {
             let peak = exact.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
@@ -108,9 +107,6 @@ fn check(form: Form, label: &str) {
             "{label} {s:?}: factorisations {n_exact} exact, {n_frozen} frozen; worst output difference {:.2e} of its peak (channel {})",
             worst.0, worst.1
         );
-        if std::env::var_os("TOL").is_some() {
-            continue;
-        }
         assert!(worst.0 <= 1e-6, "{label} {s:?}: channel {} differs by {:.2e} of its peak", worst.1, worst.0);
         // every internal step of the exact run refactorises; the frozen one saves most
         assert!(n_exact >= 590, "{label} {s:?}: the exact run factorised only {n_exact} times");

@@ -1,4 +1,4 @@
-"""Load-case sweeps: many independent time runs of the blade in rotor mode, one Dask task each.
+"""Load-case sweeps: many independent time runs of the blade in rotor mode on Dask, in batches.
 
 A case is a row of parameters (every column optional; defaults below):
 
@@ -81,11 +81,27 @@ def run_case(row: Mapping[str, Any], timeseries: Optional[str] = None, index: in
     return out
 
 
+def run_batch(batch: Sequence[tuple], timeseries: Optional[str] = None) -> list:
+    """Several cases, (index, row) each, one after the other in one task: their rows."""
+    return [run_case(row, timeseries, index) for index, row in batch]
+
+
+#: Tasks per worker when the cases are batched automatically: enough for the scheduler to
+#: balance cases of unequal cost, few enough that Dask's own cost per task (a few ms) is
+#: shared by many short cases.
+TASKS_PER_WORKER = 4
+
+
 def sweep(cases, client: Union[None, str, Any] = None, timeseries: Optional[str] = None,
-          progress: bool = True, n_workers: int = 2):
-    """Runs every case (a pandas DataFrame or a list of dicts of the columns above) as an
-    independent Dask task and returns a pandas DataFrame: the case parameters, the
-    statistics and `error`, one row per case in the order given.
+          progress: bool = True, n_workers: int = 2, batch: Optional[int] = None):
+    """Runs every case (a pandas DataFrame or a list of dicts of the columns above) on Dask
+    and returns a pandas DataFrame: the case parameters, the statistics and `error`, one row
+    per case in the order given.
+
+    The cases go to the workers in batches, each batch one task run case after case:
+    `batch` cases each, or (None) as many as make `TASKS_PER_WORKER` tasks per worker, so that
+    Dask's cost per task stays small next to short cases while long ones still spread over
+    every worker. `batch=1` is one task per case.
 
     `client`: None starts a `distributed.LocalCluster` of `n_workers` single-threaded worker
     processes on this machine (closed afterwards); a scheduler address ("tcp://host:8786")
@@ -110,11 +126,20 @@ def sweep(cases, client: Union[None, str, Any] = None, timeseries: Optional[str]
         else:
             c = client
         try:
-            futures = c.map(run_case, rows, [timeseries] * len(rows), list(range(len(rows))), pure=False, retries=3)
+            if batch is None:
+                workers = max(1, len(c.scheduler_info().get("workers", {})))
+                size = max(1, math.ceil(len(rows) / (TASKS_PER_WORKER * workers)))
+            else:
+                size = int(batch)
+                if size < 1:
+                    raise ValueError("batch must be at least 1 case, got %r" % (batch,))
+            indexed = list(enumerate(rows))
+            batches = [indexed[i:i + size] for i in range(0, len(indexed), size)]
+            futures = c.map(run_batch, batches, [timeseries] * len(batches), pure=False, retries=3)
             if progress:
                 from distributed import progress as bar
                 bar(futures)
-            results = c.gather(futures)
+            results = [row for done in c.gather(futures) for row in done]
         finally:
             if client is None or isinstance(client, str):
                 c.close()

@@ -10,6 +10,7 @@ use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind, Weighte
 use crate::model::configuration::Configuration;
 use crate::model::mesh::Mesh;
 use crate::model::reference::{model_about, model_about_from, Reference};
+use crate::model::GeometricFields;
 use crate::model::{dofs, steady_rotation, Blade, FfrModel, HubMotion, ModelOptions, Rotor};
 use std::collections::BTreeMap;
 
@@ -112,11 +113,24 @@ pub fn campbell_about(
     let n = dofs::number(Mesh::new(blade).nodes.len(), blade.root).1;
     // each worker's speeds are neighbours: the Newton solve of one starts from the shape of
     // the one before
-    campbell_of(speeds, count, n, |si, wanted, previous: &mut Option<Configuration>| {
+    // the start extrapolated in Ω² (the centrifugal load's measure) from the last two
+    campbell_of(speeds, count, n, |si, wanted, previous: &mut Vec<(f64, Configuration)>| {
         let motion = steady_rotation(&blade.rotor, speeds[si]);
-        let model = model_about_from(blade, options, reference, &motion, loads, previous.as_ref())
+        let w2 = speeds[si] * speeds[si];
+        let start = match &previous[..] {
+            [.., (wa, a), (wb, b)] if (wb - wa).abs() > 0.0 => Some(Configuration::extrapolated(a, b, (w2 - wb) / (wb - wa))),
+            [.., (_, b)] => Some(b.clone()),
+            [] => None,
+        };
+        // a model of this speed alone: the geometric stiffness of its own field only
+        let model = model_about_from(blade, options, reference, &motion, loads, start.as_ref(), GeometricFields::Motion(motion.field()))
             .map_err(|e| ModalError::Reference(at_speed(speeds[si], &e)))?;
-        *previous = model.reference.as_ref().map(|r| r.configuration.clone());
+        if let Some(r) = &model.reference {
+            previous.push((w2, r.configuration.clone()));
+            if previous.len() > 2 {
+                previous.remove(0);
+            }
+        }
         let modes = modes_at(&model, &motion, wanted)?;
         let weighted = modes.iter().map(|m| Weighted::new(&model.inv.mass, &m.shape)).collect();
         Ok((modes, weighted))

@@ -27,6 +27,23 @@ impl Configuration {
         Configuration { pos: mesh.nodes.clone(), rot: vec![Matrix3::identity(); mesh.nodes.len()] }
     }
 
+    /// The configuration s of the way on from `a` to `b` and beyond (s = 1: one more such
+    /// change): positions b + s (b − a), rotations exp(s log(R_b R_aᵀ)) R_b (the change taken as
+    /// [`Self::advance`] takes its rotations). A start for Newton at a neighbouring load.
+    pub fn extrapolated(a: &Configuration, b: &Configuration, s: f64) -> Configuration {
+        let pos = a.pos.iter().zip(&b.pos).map(|(pa, pb)| pb + s * (pb - pa)).collect();
+        let rot = a
+            .rot
+            .iter()
+            .zip(&b.rot)
+            .map(|(ra, rb)| {
+                let change = Rotation3::from_matrix_unchecked(rb * ra.transpose()).scaled_axis();
+                Rotation3::new(s * change).matrix() * rb
+            })
+            .collect();
+        Configuration { pos, rot }
+    }
+
     /// Moves node k by the small displacement `du` and turns it by the small rotation `dth`
     /// (root frame): x += Δu, R ← exp(Δθ̃) R.
     pub fn advance(&mut self, k: usize, du: Vector3<f64>, dth: Vector3<f64>) {

@@ -45,6 +45,16 @@ pub struct ModelOptions {
     pub geometric_stiffness: GeometricStiffness,
 }
 
+/// For which body-force fields a model assembles the geometric stiffness: the basis fields
+/// (the model of any hub motion, the time integration's), or one motion's field (a model of
+/// that operating point alone, e.g. one speed of a Campbell diagram about its deflected shape;
+/// [`Invariants::stiffness_into`] refuses other motions).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GeometricFields {
+    Basis,
+    Motion(Field),
+}
+
 /// Whether a model assembles the geometric stiffness of its station loads (K_load, one matrix
 /// per packed load value): the time integration and an analysis about steady station loads
 /// need it; without it the model's stiffness ignores the station loads' steady stress.
@@ -119,6 +129,19 @@ impl FfrModel {
     /// [`Self::on_mesh`], with the station loads' geometric stiffness K_load only where asked:
     /// an analysis without station loads never reads it, and it is a third of the set-up.
     pub fn on_mesh_with(blade: &Blade, options: ModelOptions, mesh: Mesh, load_stiffness: LoadStiffness) -> FfrModel {
+        FfrModel::on_mesh_for(blade, options, mesh, load_stiffness, GeometricFields::Basis)
+    }
+
+    /// [`Self::on_mesh_with`], the geometric stiffness of the body forces for the basis
+    /// fields (a model of any motion) or for one motion's field only (a model of one operating
+    /// point: a twelfth of that part of the set-up, and the model refuses other motions).
+    pub fn on_mesh_for(
+        blade: &Blade,
+        options: ModelOptions,
+        mesh: Mesh,
+        load_stiffness: LoadStiffness,
+        fields: GeometricFields,
+    ) -> FfrModel {
         let nn = mesh.nodes.len();
         let (dof, n) = dofs::number(nn, blade.root);
         let aero = AeroModel::new(&Assembly { mesh: &mesh, dof: &dof, n, projection: options.projection }, &blade.aero);
@@ -133,6 +156,7 @@ impl FfrModel {
                 k_s: Band::zeros(n, KD),
                 p: (0..9).map(|_| Band::zeros(n, KD)).collect(),
                 k_geo: (0..N_FIELD_BASIS).map(|_| Band::zeros(n, KD)).collect(),
+                k_geo_of: None,
                 q_field: vec![vec![0.0; n]; N_FIELD_BASIS],
                 damping: DampingTerm::None,
                 k_load: Vec::new(),
@@ -155,8 +179,16 @@ impl FfrModel {
         if options.geometric_stiffness.includes_stress() {
             // the unit-resultant element matrices, once for the fields and the station loads
             let unit = UnitResultants::new(&model.mesh, options.geometric_stiffness);
-            let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();
-            model.inv.k_geo = model.geometric_of_fields(&basis, &unit);
+            match fields {
+                GeometricFields::Basis => {
+                    let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();
+                    model.inv.k_geo = model.geometric_of_fields(&basis, &unit);
+                }
+                GeometricFields::Motion(f) => {
+                    model.inv.k_geo = model.geometric_of_fields(&[f], &unit);
+                    model.inv.k_geo_of = Some(f);
+                }
+            }
             if load_stiffness == LoadStiffness::Build {
                 model.inv.k_load = model.aero.load_stiffness(&model.assembly(), &unit);
             }
@@ -173,6 +205,18 @@ impl FfrModel {
         let (dof, n) = dofs::number(mesh.nodes.len(), blade.root);
         let aero = AeroModel::new(&Assembly { mesh, dof: &dof, n, projection: options.projection }, &blade.aero);
         (0..aero.station_count()).map(|j| aero.station_frame(j)).collect()
+    }
+
+    /// The model with the basis fields' geometric stiffness (a model of any motion), assembled
+    /// now where it was built for one motion's field ([`GeometricFields::Motion`]).
+    pub fn with_basis_fields(mut self) -> FfrModel {
+        let choice = self.options.geometric_stiffness;
+        if self.inv.k_geo_of.is_some() {
+            let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();
+            self.inv.k_geo = self.geometric_of_fields(&basis, &UnitResultants::new(&self.mesh, choice));
+            self.inv.k_geo_of = None;
+        }
+        self
     }
 
     /// The model with the station loads' geometric stiffness K_load, assembled now where it was

@@ -12,7 +12,7 @@
 //! nodal model, dense for its modal reduction), and these functions are the only place where
 //! K, G + D and Q₀ are formed — for the analyses and for the time integration alike.
 
-use super::hub::{HubMotion, N_FIELD_BASIS};
+use super::hub::{Field, HubMotion, N_FIELD_BASIS};
 use crate::linalg::{tilde, LowRank, Matrix};
 use nalgebra::Vector3;
 
@@ -47,8 +47,13 @@ pub struct Invariants<M> {
     pub k_s: M,
     /// Pᵢⱼ (index 3i + j) with the chosen projection.
     pub p: Vec<M>,
-    /// K_σ,k + K_θ,k, geometric stiffness of basis field k.
+    /// K_σ,k + K_θ,k, geometric stiffness of basis field k; or, where `k_geo_of` names a
+    /// field, the one matrix of that field.
     pub k_geo: Vec<M>,
+    /// None: `k_geo` holds the basis fields' matrices (the model serves any motion). Some(f):
+    /// `k_geo` holds f's alone and the model serves only motions whose field is f (a model
+    /// built for one operating point, [`crate::model::ffr::GeometricFields::Motion`]).
+    pub k_geo_of: Option<Field>,
     /// Q_k, steady load of basis field k.
     pub q_field: Vec<Vec<f64>>,
     pub damping: DampingTerm<M>,
@@ -77,10 +82,17 @@ pub struct MotionPieces<M> {
 
 impl<M: Matrix> Invariants<M> {
     /// K = K_s + Σ cₖ K_geo,k + Σ Ãᵢⱼ Pᵢⱼ for the motion, into `k` (no allocation).
+    /// Panics for invariants built for another motion's field (`k_geo_of`).
     pub fn stiffness_into(&self, motion: &HubMotion, k: &mut M) {
         let field = motion.field();
-        let c = field.coefficients();
-        let mut terms: [(f64, &M); 1 + N_FIELD_BASIS + 9] = [(1.0, &self.k_s); 1 + N_FIELD_BASIS + 9];
+        let mut c = field.coefficients();
+        if let Some(own) = &self.k_geo_of {
+            assert!(*own == field, "invariants built for one motion's field evaluated at another");
+            c = [0.0; N_FIELD_BASIS];
+            c[0] = 1.0;
+        }
+        let mut terms: [(f64, &M); 1 + N_FIELD_BASIS + 9] = [(0.0, &self.k_s); 1 + N_FIELD_BASIS + 9];
+        terms[0] = (1.0, &self.k_s);
         for (t, (ck, kg)) in terms[1..=N_FIELD_BASIS].iter_mut().zip(c.iter().zip(&self.k_geo)) {
             *t = (*ck, kg);
         }
@@ -105,6 +117,7 @@ impl<M: Matrix> Invariants<M> {
 
     /// The pieces K and G are formed of in the time step ([`MotionPieces`]).
     pub fn motion_pieces(&self) -> MotionPieces<M> {
+        assert!(self.k_geo_of.is_none(), "the time step needs the basis fields' geometric stiffness");
         let field = (0..N_FIELD_BASIS)
             .map(|k| {
                 let mut q = self.k_geo[k].clone();
@@ -199,6 +212,7 @@ impl<M: Matrix> Invariants<M> {
             k_s: matrix(&self.k_s),
             p: self.p.iter().map(&matrix).collect(),
             k_geo: self.k_geo.iter().map(&matrix).collect(),
+            k_geo_of: self.k_geo_of,
             q_field: self.q_field.iter().map(|v| vector(v)).collect(),
             damping: damping(&self.damping),
             k_load: self.k_load.iter().map(&matrix).collect(),

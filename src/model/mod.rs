@@ -29,7 +29,7 @@ pub mod section;
 pub mod validate;
 
 pub use blade::{AeroLayout, AeroStation, Blade, Damping, Discretisation, Hinge, PointMass, RootCondition, Rotor, Section, Station};
-pub use ffr::{FfrModel, LoadStiffness, ModelOptions};
+pub use ffr::{FfrModel, GeometricFields, LoadStiffness, ModelOptions};
 pub use geometric::GeometricStiffness;
 pub use hub::HubMotion;
 pub use kinematics::steady_rotation;

@@ -18,7 +18,7 @@
 use super::blade::{Blade, RootCondition};
 use super::configuration::{Configuration, ReferenceShape};
 use super::element::Vec12;
-use super::ffr::{FfrModel, LoadStiffness, ModelOptions};
+use super::ffr::{FfrModel, GeometricFields, LoadStiffness, ModelOptions};
 use super::hub::HubMotion;
 use super::mesh::Mesh;
 use crate::linalg::band::BandLu;
@@ -106,13 +106,14 @@ pub fn model_about(
     motion: &HubMotion,
     loads: &[f64],
 ) -> Result<FfrModel, ReferenceError> {
-    model_about_from(blade, options, choice, motion, loads, None)
+    model_about_from(blade, options, choice, motion, loads, None, GeometricFields::Basis)
 }
 
 /// [`model_about`] with the Newton solve of a deflected reference started from `start` (a
 /// neighbouring speed's converged configuration, say) instead of the undeformed blade. The
 /// station loads' geometric stiffness is assembled only where there are station loads (an
-/// analysis never reads it otherwise).
+/// analysis never reads it otherwise); that of the body forces for the basis fields or
+/// `motion`'s alone, as `fields` says.
 pub fn model_about_from(
     blade: &Blade,
     options: ModelOptions,
@@ -120,17 +121,18 @@ pub fn model_about_from(
     motion: &HubMotion,
     loads: &[f64],
     start: Option<&Configuration>,
+    fields: GeometricFields,
 ) -> Result<FfrModel, ReferenceError> {
     let load_stiffness = if loads.is_empty() { LoadStiffness::Skip } else { LoadStiffness::Build };
     match choice {
         Reference::Undeformed => {
-            let mut model = FfrModel::on_mesh_with(blade, options, Mesh::new(blade), load_stiffness);
+            let mut model = FfrModel::on_mesh_for(blade, options, Mesh::new(blade), load_stiffness, fields);
             if !loads.is_empty() {
                 model.set_steady_loads(loads.to_vec()).map_err(ReferenceError::Loads)?;
             }
             Ok(model)
         }
-        Reference::Deflected => steady_reference_from(blade, options, motion, loads, start, load_stiffness),
+        Reference::Deflected => steady_reference_from(blade, options, motion, loads, start, load_stiffness, fields),
     }
 }
 
@@ -138,12 +140,13 @@ pub fn model_about_from(
 /// motion and station loads and returns the model built on that shape, with its prestress
 /// and reference shape set (module documentation).
 pub fn steady_reference(blade: &Blade, options: ModelOptions, motion: &HubMotion, loads: &[f64]) -> Result<FfrModel, ReferenceError> {
-    steady_reference_from(blade, options, motion, loads, None, LoadStiffness::Build)
+    steady_reference_from(blade, options, motion, loads, None, LoadStiffness::Build, GeometricFields::Basis)
 }
 
 /// [`steady_reference`] from the configuration `start` (None: the undeformed blade), the
-/// returned model with the station loads' geometric stiffness as `load_stiffness` says (the
-/// iterates have it only where there are station loads, whose stiffness is in the tangent).
+/// returned model with the station loads' geometric stiffness as `load_stiffness` says and the
+/// body forces' as `fields` says. The iterates are models of `motion` alone, with the station
+/// loads' stiffness only where there are station loads (what the tangent needs).
 pub fn steady_reference_from(
     blade: &Blade,
     options: ModelOptions,
@@ -151,7 +154,9 @@ pub fn steady_reference_from(
     loads: &[f64],
     start: Option<&Configuration>,
     load_stiffness: LoadStiffness,
+    fields: GeometricFields,
 ) -> Result<FfrModel, ReferenceError> {
+    let own = GeometricFields::Motion(motion.field());
     let mesh0 = Mesh::new(blade);
     let iterates = if loads.is_empty() { LoadStiffness::Skip } else { LoadStiffness::Build };
     let mut config = match start {
@@ -159,7 +164,7 @@ pub fn steady_reference_from(
         _ => Configuration::undeformed(&mesh0),
     };
     let first_mesh = if start.is_some() { mesh0.deformed(&config) } else { mesh0.clone() };
-    let mut model = FfrModel::on_mesh_with(blade, options, first_mesh, iterates);
+    let mut model = FfrModel::on_mesh_for(blade, options, first_mesh, iterates, own);
     let undeformed_stations = FfrModel::station_frames_on(blade, options, &mesh0);
     let length = mesh0.length;
     let mut residual = f64::INFINITY;
@@ -194,6 +199,9 @@ pub fn steady_reference_from(
             if load_stiffness == LoadStiffness::Build {
                 model = model.with_load_stiffness();
             }
+            if fields == GeometricFields::Basis {
+                model = model.with_basis_fields();
+            }
             return Ok(finish(model, config, external, undeformed_stations, iteration, residual, &mesh0));
         }
         if iteration == MAX_ITERATIONS {
@@ -221,7 +229,7 @@ pub fn steady_reference_from(
             let (du, dth) = model.node_motion(&r, k);
             config.advance(k, scale * du, scale * dth);
         }
-        model = FfrModel::on_mesh_with(blade, options, mesh0.deformed(&config), iterates);
+        model = FfrModel::on_mesh_for(blade, options, mesh0.deformed(&config), iterates, own);
         last_step = scale * largest;
     }
     Err(ReferenceError::NotConverged { iterations: MAX_ITERATIONS, residual })

@@ -118,6 +118,9 @@ impl Simulator {
     /// ([`crate::model::reference::model_about`]); `rotor` is its blade's.
     pub fn from_model(model: FfrModel, rotor: &Rotor, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
         check_options(&options)?;
+        if model.inv.k_geo_of.is_some() {
+            return Err(DynamicsError::Input("the model was built for one motion's body-force field (GeometricFields::Motion); the time integration needs the basis fields'".into()));
+        }
         if let DampingTerm::Unavailable(why) = &model.inv.damping {
             return Err(DynamicsError::Damping(why.clone()));
         }
