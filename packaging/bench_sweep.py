@@ -1,7 +1,7 @@
 """Sweep throughput against the worker count (issue 22): ffr_blade.sweep on a LocalCluster of 1
 and of 2 workers against the same cases run in series in this process, for short cases (200
 cases of 0.1 s of the default blade in rotor mode, 2 ms communication step), batched (the
-default: 4 tasks per worker) and one task per case, and for long ones (16 cases of 2 s).
+default: 16 tasks per worker) and one task per case, and for long ones (40 cases of 2 s).
 Dask's cost per case is the 1-worker sweep's excess over the serial one. Prints the wall time
 (min / median / max of REPS runs), cases per second and the ratios; also plain fmpy runs of the
 packaged FMU in a Python loop for the short cases. Run: .venv/bin/python
@@ -26,7 +26,7 @@ def table(n, duration, dt):
                           "gust_start": 0.2 * duration, "gust_length": 0.4 * duration} for i in range(n)])
 
 
-SHORT, LONG = table(200, 0.1, 2e-3), table(16, 2.0, 2e-3)
+SHORT, LONG = table(200, 0.1, 2e-3), table(40, 2.0, 2e-3)
 
 
 def fmpy_loop(cases):
@@ -62,7 +62,7 @@ if __name__ == "__main__":
     print("sweep throughput, %d cores, %d runs each (wall s min / median / max); clusters started before the timing" % (os.cpu_count(), REPS))
     print("| cases | how | wall (s) | cases/s (median) | vs serial (median) |")
     print("|---|---|---|---|---|")
-    for label, cases in (("200 x 0.1 s", SHORT), ("16 x 2 s", LONG)):
+    for label, cases in (("200 x 0.1 s", SHORT), ("40 x 2 s", LONG)):
         serial = walls(lambda: ffr_blade.sweep(cases, client="serial", progress=False))
         rows = [("serial, this process", serial)]
         for w in (1, 2):

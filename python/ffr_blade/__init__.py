@@ -199,8 +199,8 @@ def lift_loads(blade: Blade, time: Union[Sequence[float], np.ndarray], lift: flo
     return _ffr_blade._lift_loads(blade._b, np.ascontiguousarray(time, dtype=float), float(lift), gust)
 
 
-def sweep(cases, client=None, timeseries=None, progress=True, n_workers=2):
+def sweep(cases, client=None, timeseries=None, progress=True, n_workers=2, batch=None):
     """Load-case sweep on Dask: see ffr_blade.sweeps.sweep (needs the `sweep` extra: dask,
     distributed, pandas, pyarrow)."""
     from .sweeps import sweep as run
-    return run(cases, client=client, timeseries=timeseries, progress=progress, n_workers=n_workers)
+    return run(cases, client=client, timeseries=timeseries, progress=progress, n_workers=n_workers, batch=batch)

@@ -89,7 +89,7 @@ def run_batch(batch: Sequence[tuple], timeseries: Optional[str] = None) -> list:
 #: Tasks per worker when the cases are batched automatically: enough for the scheduler to
 #: balance cases of unequal cost, few enough that Dask's own cost per task (a few ms) is
 #: shared by many short cases.
-TASKS_PER_WORKER = 4
+TASKS_PER_WORKER = 16
 
 
 def sweep(cases, client: Union[None, str, Any] = None, timeseries: Optional[str] = None,

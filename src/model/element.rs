@@ -213,7 +213,9 @@ pub fn geometric_unit_local(l: f64, g: usize, c: usize, ka2: f64) -> Mat12 {
     geometric_point_local(l, g, &r, ka2)
 }
 
-fn geometric_point_local(l: f64, g: usize, r: &Resultants, ka2: f64) -> Mat12 {
+/// The local geometric stiffness at sampling point g of the resultants `r` (its share of
+/// the element's: [`geometric_unit_local`] is it for a unit component).
+pub fn geometric_point_local(l: f64, g: usize, r: &Resultants, ka2: f64) -> Mat12 {
     let (s, w) = GAUSS[g];
     let [n, v2, v3, m1, m2, m3] = *r;
     // indices of the operator rows: 0 v′, 1 w′, 2 φ′, 3 v″, 4 w″, 5 φ

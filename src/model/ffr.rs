@@ -178,7 +178,12 @@ impl FfrModel {
         model.assemble_stiffness();
         if options.geometric_stiffness.includes_stress() {
             // the unit-resultant element matrices, once for the fields and the station loads
-            let unit = UnitResultants::new(&model.mesh, options.geometric_stiffness);
+            // the unit-resultant matrices where they serve many loads (the basis fields or
+            // the stations'), the element matrices formed directly for one motion's field
+            let unit = match (fields, load_stiffness) {
+                (GeometricFields::Motion(_), LoadStiffness::Skip) => UnitResultants::direct(&model.mesh, options.geometric_stiffness),
+                _ => UnitResultants::new(&model.mesh, options.geometric_stiffness),
+            };
             match fields {
                 GeometricFields::Basis => {
                     let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();

@@ -66,11 +66,32 @@ impl std::fmt::Display for GeometricStiffness {
 #[derive(Clone, Debug)]
 pub struct UnitResultants {
     components: usize,
-    /// Per element, at index g · components + c: sampling point g, component c.
+    /// Per element, at index g · components + c: sampling point g, component c; empty when
+    /// the element matrices are formed directly (`direct`).
     matrices: Vec<Vec<Mat12>>,
+    /// Per element, the elastic line's offset in the element frame and k_A² at the sampling
+    /// points, for [`Self::direct`]'s element matrices; empty otherwise.
+    direct: Vec<([f64; 2], [f64; 4])>,
 }
 
 impl UnitResultants {
+    /// Without the unit matrices: each element matrix formed from its sampled resultants
+    /// directly (the same sum, four products instead of 4 × 6 per element and one turn to the
+    /// root frame instead of 24). For a model that forms one or two loads' matrices, where
+    /// the unit matrices would be used once.
+    pub fn direct(mesh: &Mesh, choice: GeometricStiffness) -> UnitResultants {
+        let direct = mesh
+            .elements
+            .iter()
+            .enumerate()
+            .map(|(e, el)| {
+                let o = el.frame0.transpose() * elastic_offset(mesh, e);
+                ([o.y, o.z], GAUSS.map(|(sig, _)| mesh.section_at(el.arc(sig)).tension_torsion))
+            })
+            .collect();
+        UnitResultants { components: choice.components(), matrices: Vec::new(), direct }
+    }
+
     /// The matrices of every element of `mesh`, for the components `choice` includes.
     pub fn new(mesh: &Mesh, choice: GeometricStiffness) -> UnitResultants {
         let components = choice.components();
@@ -91,7 +112,7 @@ impl UnitResultants {
                     .collect()
             })
             .collect();
-        UnitResultants { components, matrices }
+        UnitResultants { components, matrices, direct: Vec::new() }
     }
 
     /// The geometric stiffness of element e (root frame) under the steady load whose
@@ -99,7 +120,7 @@ impl UnitResultants {
     /// root origin), both in the root frame.
     pub fn element(&self, mesh: &Mesh, e: usize, outboard: impl Fn(usize) -> (Vector3<f64>, Vector3<f64>)) -> Mat12 {
         let el = &mesh.elements[e];
-        let unit = &self.matrices[e];
+        let unit: &[Mat12] = self.matrices.get(e).map_or(&[], |m| &m[..]);
         let r0t = el.frame0.transpose();
         let offset = elastic_offset(mesh, e);
         let mut kg = Mat12::zeros();
@@ -108,7 +129,12 @@ impl UnitResultants {
             // about the section's elastic-line point, in the element frame
             let fl = r0t * force;
             let ml = r0t * (moment - (el.point(*sigma) + offset).cross(&force));
-            let res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
+            let mut res = [fl[0], fl[1], fl[2], ml[0], ml[1], ml[2]];
+            if let Some((_, ka2)) = self.direct.get(e) {
+                res.iter_mut().skip(self.components).for_each(|r| *r = 0.0);
+                kg += element::geometric_point_local(el.length, g, &res, ka2[g]);
+                continue;
+            }
             for (c, r) in res.iter().enumerate().take(self.components) {
                 if *r != 0.0 {
                     let r = *r;
@@ -116,7 +142,10 @@ impl UnitResultants {
                 }
             }
         }
-        kg
+        match self.direct.get(e) {
+            Some((o, _)) => element::matrix_global(&element::on_elastic_line(&kg, *o), &el.frame0),
+            None => kg,
+        }
     }
 }
 
