@@ -108,8 +108,10 @@ pub struct Core<M, F> {
     saved: Coordinates,
     scratch: Scratch,
     out: OutputScratch,
-    /// What S was factorised for, and how far that may drift.
+    /// What S was factorised for, and how far that may drift; `current`: neither K nor C
+    /// has been formed since (S is exactly that of the step).
     pub drift: Drift,
+    current: bool,
 }
 
 impl<M: Matrix, F: Factor<M>> Core<M, F> {
@@ -137,6 +139,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             scratch: Scratch { r: vec![0.0; m], t1: vec![0.0; m], t2: vec![0.0; m], d: vec![0.0; m] },
             out: OutputScratch { a: vec![0.0; m], t: vec![0.0; m], r_end: vec![0.0; m], a_end: vec![0.0; m] },
             drift: Drift::new(inv.k_load.len()),
+            current: false,
         })
     }
 
@@ -153,6 +156,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// C = G + D and the steady load Q₀ of a hub motion, and its field coefficients for K
     /// ([`Self::form_stiffness`]).
     pub fn set_motion(&mut self, inv: &Invariants<M>, motion: &HubMotion) {
+        self.current = false;
         self.coef = motion.field().coefficients();
         self.omega = motion.omega;
         let g = &self.pieces.gyroscopic;
@@ -178,6 +182,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
 
     /// K = K_s + Σ lₗ K_load,l + Σₖ cₖ Kₖ of the loads and motion as last set, in one pass.
     pub fn form_stiffness(&mut self) {
+        self.current = false;
         let (base, field, coef) = (&self.k_base, &self.pieces.field, &self.coef);
         combine_into(self.k.entries_mut(), 1 + N_FIELD_BASIS, |t| {
             if t == 0 {
@@ -193,6 +198,9 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// when it holds still (a change of the held loads, say), where S will serve many steps
     /// ([`super::drift`]).
     pub fn stale(&self, h: f64, tolerance: f64, moving: bool) -> bool {
+        if self.current && self.drift.h == Some(h) {
+            return false;
+        }
         self.drift.stale(h, if moving { tolerance } else { 0.0 }, &self.coef, &self.omega, &self.loads)
     }
 
@@ -215,6 +223,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.drift.h = None;
         self.factor_only(inv, p, h)?;
         self.drift.record(h, &self.coef, &self.omega, &self.loads);
+        self.current = true;
         Ok(())
     }
 
@@ -405,7 +414,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         for i in 0..self.m {
             sc.r[i] = self.f[i] - sc.r[i] - sc.t1[i];
         }
-        if self.drift.measure(&self.coef, &self.omega, &self.loads) > 0.0 {
+        if !self.current {
             // S₀ is not S: one modified-Newton correction, Δ += S₀⁻¹ (R − S Δ), which
             // takes the unsatisfied balance from δS Δ to δS S₀⁻¹ δS Δ
             sc.d.copy_from_slice(&sc.r);
