@@ -127,7 +127,8 @@ def sweep(cases, client: Union[None, str, Any] = None, timeseries: Optional[str]
             c = client
         try:
             if batch is None:
-                workers = max(1, len(c.scheduler_info().get("workers", {})))
+                # every worker (scheduler_info() lists at most a few by default)
+                workers = max(1, len(c.nthreads()))
                 size = max(1, math.ceil(len(rows) / (TASKS_PER_WORKER * workers)))
             else:
                 size = int(batch)

@@ -11,7 +11,8 @@ use ffr_blade::fmi::params::Value;
 use ffr_blade::fmi::variables::{resolve, Access, Slot};
 use ffr_blade::fmi::xml::scalars;
 use ffr_blade::io::BladeFileError;
-use ffr_blade::model::reference::{model_about, Reference};
+use ffr_blade::model::reference::{model_about_from, Reference};
+use ffr_blade::model::GeometricFields;
 use ffr_blade::model::{steady_rotation, Blade as BladeData, Discretisation, GeometricStiffness, ModelOptions, Projection};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{Complex64, IntoPyArray, PyReadonlyArray1};
@@ -166,7 +167,9 @@ impl Blade {
         let (model, modes) = py
             .detach(|| {
                 let motion = steady_rotation(&blade.rotor, speed);
-                let model = model_about(&blade, options, reference, &motion, &[]).map_err(|e| e.to_string())?;
+                // a model of this speed's analysis: no station loads, so no K_load
+                let model =
+                    model_about_from(&blade, options, reference, &motion, &[], None, GeometricFields::Basis).map_err(|e| e.to_string())?;
                 let modes = modes_at(&model, &motion, n).map_err(|e| e.to_string());
                 modes.map(|m| (model, m))
             })

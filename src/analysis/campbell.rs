@@ -9,7 +9,7 @@
 use super::modal::{mac, modes_at, Fractions, ModalError, Mode, ModeKind, Weighted};
 use crate::model::configuration::Configuration;
 use crate::model::mesh::Mesh;
-use crate::model::reference::{model_about, model_about_from, Reference};
+use crate::model::reference::{model_about_from, Reference};
 use crate::model::GeometricFields;
 use crate::model::{dofs, steady_rotation, Blade, FfrModel, HubMotion, ModelOptions, Rotor};
 use std::collections::BTreeMap;
@@ -106,8 +106,8 @@ pub fn campbell_about(
     count: usize,
 ) -> Result<Campbell, ModalError> {
     if reference == Reference::Undeformed {
-        let model =
-            model_about(blade, options, reference, &HubMotion::default(), loads).map_err(|e| ModalError::Reference(e.to_string()))?;
+        let model = model_about_from(blade, options, reference, &HubMotion::default(), loads, None, GeometricFields::Basis)
+            .map_err(|e| ModalError::Reference(e.to_string()))?;
         return campbell(&model, &blade.rotor, speeds, count);
     }
     let n = dofs::number(Mesh::new(blade).nodes.len(), blade.root).1;
@@ -118,12 +118,18 @@ pub fn campbell_about(
         let motion = steady_rotation(&blade.rotor, speeds[si]);
         let w2 = speeds[si] * speeds[si];
         let start = match &previous[..] {
-            [.., (wa, a), (wb, b)] if (wb - wa).abs() > 0.0 => Some(Configuration::extrapolated(a, b, (w2 - wb) / (wb - wa))),
+            // (at most three of the last change ahead: an uneven speed list extrapolates no further)
+            [.., (wa, a), (wb, b)] if (wb - wa).abs() > 0.0 => {
+                Some(Configuration::extrapolated(a, b, ((w2 - wb) / (wb - wa)).clamp(-3.0, 3.0)))
+            }
             [.., (_, b)] => Some(b.clone()),
             [] => None,
         };
         // a model of this speed alone: the geometric stiffness of its own field only
-        let model = model_about_from(blade, options, reference, &motion, loads, start.as_ref(), GeometricFields::Motion(motion.field()))
+        let own = GeometricFields::Motion(motion.field());
+        // a warm start that fails is tried again from the undeformed blade
+        let model = model_about_from(blade, options, reference, &motion, loads, start.as_ref(), own)
+            .or_else(|e| if start.is_some() { model_about_from(blade, options, reference, &motion, loads, None, own) } else { Err(e) })
             .map_err(|e| ModalError::Reference(at_speed(speeds[si], &e)))?;
         if let Some(r) = &model.reference {
             previous.push((w2, r.configuration.clone()));

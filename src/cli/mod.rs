@@ -6,7 +6,8 @@ pub mod simulate;
 use crate::analysis::campbell::{campbell_about, label_modes, Campbell};
 use crate::analysis::modal::{instability, modes_at};
 use crate::io::blade_or_default_with_warnings;
-use crate::model::reference::{model_about, Reference};
+use crate::model::reference::{model_about_from, Reference};
+use crate::model::GeometricFields;
 use crate::model::{steady_rotation, Blade, Discretisation, FfrModel, GeometricStiffness, ModelOptions, Projection};
 use clap::{Args, Parser, Subcommand};
 use std::fmt::Write as _;
@@ -252,10 +253,11 @@ fn steady_loads(blade: &Blade, m: &ModelArgs) -> Result<Vec<f64>, String> {
 fn model(blade: &Blade, projection: Projection, m: &ModelArgs, speed: f64) -> Result<(FfrModel, Option<Vec<f64>>), String> {
     let options = ModelOptions { projection, geometric_stiffness: m.geometric_stiffness };
     let loads = steady_loads(blade, m)?;
-    let fm = model_about(blade, options, m.reference, &steady_rotation(&blade.rotor, speed), &loads).map_err(|e| {
-        let rpm = speed * 30.0 / std::f64::consts::PI;
-        format!("{}: at {rpm:.2} rpm: {e}", blade.name)
-    })?;
+    let fm = model_about_from(blade, options, m.reference, &steady_rotation(&blade.rotor, speed), &loads, None, GeometricFields::Basis)
+        .map_err(|e| {
+            let rpm = speed * 30.0 / std::f64::consts::PI;
+            format!("{}: at {rpm:.2} rpm: {e}", blade.name)
+        })?;
     if let Some(n) = m.elements {
         let used = fm.mesh.elements.len();
         if used != n && projection == m.inertial_loads {

@@ -53,6 +53,10 @@ pub trait Factor<M>: Clone {
 /// order, so the result is that of the term-by-term sum; zero coefficients are skipped. No
 /// allocation (up to [`MAX_TERMS`] terms at a time on the stack).
 pub fn combine_into<'a>(out: &mut [f64], count: usize, term: impl Fn(usize) -> (f64, &'a [f64])) {
+    if count == 0 {
+        out.iter_mut().for_each(|x| *x = 0.0);
+        return;
+    }
     let mut first = true;
     let mut t = 0;
     while t < count {

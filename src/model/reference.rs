@@ -106,7 +106,10 @@ pub fn model_about(
     motion: &HubMotion,
     loads: &[f64],
 ) -> Result<FfrModel, ReferenceError> {
-    model_about_from(blade, options, choice, motion, loads, None, GeometricFields::Basis)
+    let mut model = model_about_from(blade, options, choice, motion, loads, None, GeometricFields::Basis)?;
+    // a model for any later use (a simulation's station loads among them)
+    model = model.with_load_stiffness();
+    Ok(model)
 }
 
 /// [`model_about`] with the Newton solve of a deflected reference started from `start` (a
@@ -187,7 +190,8 @@ pub fn steady_reference_from(
         let stalled = last_step < STALL_STEP && residual > 0.25 * previous;
         previous = residual;
         if residual <= TOLERANCE || last_step < STEP_TOLERANCE || stalled {
-            if iteration > 0 {
+            // (a warm start that is converged as it stands is checked too)
+            if iteration > 0 || start.is_some() {
                 let k = model.stiffness(motion);
                 let mut lu = BandLu::new(model.n, k.kd());
                 match lu.factor(&k).map(|_| lu.negative_pivots()) {

@@ -171,6 +171,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// K_s with the steady stress of the packed station loads, Σ lₗ K_load,l (where K depends
     /// on them), the part of K the motion does not change.
     pub fn set_load_stiffness(&mut self, inv: &Invariants<M>, loads: impl Iterator<Item = f64>) {
+        self.current = false;
         self.k_base.set_combination(&[(1.0, &inv.k_s)]);
         for ((l, kl), kept) in loads.zip(&inv.k_load).zip(self.loads.iter_mut()) {
             *kept = l;
@@ -198,10 +199,11 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     /// when it holds still (a change of the held loads, say), where S will serve many steps
     /// ([`super::drift`]).
     pub fn stale(&self, h: f64, tolerance: f64, moving: bool) -> bool {
-        if self.current && self.drift.h == Some(h) {
-            return false;
+        let exact = self.current && self.drift.h == Some(h);
+        if exact || tolerance == 0.0 || !moving {
+            return !exact;
         }
-        self.drift.stale(h, if moving { tolerance } else { 0.0 }, &self.coef, &self.omega, &self.loads)
+        self.drift.stale(h, tolerance, &self.coef, &self.omega, &self.loads)
     }
 
     /// Σ loadᵢ bᵢ for the load columns bᵢ (each m long, one after the other) and their

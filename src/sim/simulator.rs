@@ -1,11 +1,12 @@
 //! The blade's time integrator under prescribed hub motion and aero loads.
 //!
-//! Inputs are held constant over a communication step (zero-order hold), so K, C and the
-//! load are evaluated once per communication step from the invariants (only what changed:
-//! K and C when the hub motion changes, the load when the motion or the station loads do);
-//! the step is cut into equal internal steps h ≤ h_max that land exactly on its end, and the
-//! iteration matrix is factorised only when the hub motion or h changes
-//! ([`super::integrator`]). An internal step allocates nothing.
+//! K, C and the load are evaluated from the invariants when the inputs change (only what
+//! changed: K and C when the hub motion does, the station loads' part when they do): once per
+//! communication step for held inputs, at every internal step where the root motion varies
+//! within it. The step is cut into equal internal steps h ≤ h_max that land exactly on its
+//! end; the iteration matrix is made current at the first of them and otherwise factorised
+//! again only when the motion has drifted ([`super::drift`], docs/theory.md §9.3). An
+//! internal step allocates nothing.
 //!
 //! Two forms share the code: nodal (band matrices of all free DOFs) and modal (q = Φ η with
 //! the first N undamped modes at a reference speed; dense N × N, [`super::reduction`]). Root
@@ -118,6 +119,8 @@ impl Simulator {
     /// ([`crate::model::reference::model_about`]); `rotor` is its blade's.
     pub fn from_model(model: FfrModel, rotor: &Rotor, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
         check_options(&options)?;
+        // the station loads' steady stress where an analysis' model left it out
+        let model = model.with_load_stiffness();
         if model.inv.k_geo_of.is_some() {
             return Err(DynamicsError::Input("the model was built for one motion's body-force field (GeometricFields::Motion); the time integration needs the basis fields'".into()));
         }
@@ -293,7 +296,7 @@ impl Simulator {
     /// inputs at time t into `buf` (preallocated, of this blade's station count). Each internal
     /// step of length h from t_k takes them at t_k + (1 − α_f) h, where the generalised-α
     /// balance is taken (second order for smooth inputs); K and C follow them and the
-    /// iteration matrix is refactorised when K changed. The held inputs afterwards are those
+    /// iteration matrix is factorised again as [`super::drift`] says. The held inputs afterwards are those
     /// at the end of the step (for the outputs). On failure the state is left as it was.
     pub fn step_varying(&mut self, dt: f64, inputs_at: &mut dyn FnMut(f64, &mut Inputs)) -> Result<(), DynamicsError> {
         if !(dt.is_finite() && dt > 0.0) {
