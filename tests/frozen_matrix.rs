@@ -124,3 +124,53 @@ fn modal_outputs_under_time_varying_motion_match_per_step_refactorisation() {
     let blade = ffr_blade::io::default_blade();
     check(Form::Modal { modes: 20, reference_speed: blade.rotor.nominal_speed }, "modal");
 }
+
+/// A state saved between communication steps and set again continues exactly as the run it
+/// came from, bit for bit, although the iteration matrix is frozen within steps: it is made
+/// current at the first internal step of each (theory §9.3). The run being continued had
+/// held a matrix factorised at another motion when it reached the saved point.
+#[test]
+fn a_restored_state_continues_bit_for_bit_under_cyclic_pitch() {
+    let blade = ffr_blade::io::default_blade();
+    let mut sim = Simulator::new(&blade, DynamicsOptions::default()).unwrap();
+    let w0 = blade.rotor.nominal_speed;
+    let ns = sim.model.aero.station_count();
+    let mut r = RotorInputs::default();
+    let mut u = Inputs::new(ns, Default::default());
+    let mut inputs_at = |t: f64, buf: &mut Inputs| {
+        rotor_inputs(Scenario::Cyclic, w0, t, &mut r);
+        for (i, f) in buf.aero_force.iter_mut().enumerate() {
+            *f = Vector3::new(0.0, 0.0, 50.0 * (i + 1) as f64);
+        }
+        rotor::drive(&blade.rotor, &r, AeroFrame::Root, buf);
+    };
+    inputs_at(0.0, &mut u);
+    sim.initialize(0.0, &u).unwrap();
+    let mut out = ffr_blade::sim::Outputs::new(ns);
+    let mut record = |sim: &mut Simulator| {
+        sim.outputs(&mut out);
+        [out.root_force, out.root_moment, out.tip_disp, out.tip_rot].map(|v| v.map(f64::to_bits))
+    };
+    for _ in 0..7 {
+        sim.step_varying(0.01, &mut inputs_at).unwrap();
+    }
+    // saved at t = 0.07 s, mid-window of the frozen matrix
+    let (x, v, a) = sim.state();
+    let (x, v, a, t) = (x.to_vec(), v.to_vec(), a.to_vec(), sim.time);
+    let held = sim.inputs().clone();
+    let first: Vec<_> = (0..5)
+        .map(|_| {
+            sim.step_varying(0.01, &mut inputs_at).unwrap();
+            record(&mut sim)
+        })
+        .collect();
+    sim.set_state(t, &x, &v, &a).unwrap();
+    sim.set_inputs(&held).unwrap();
+    let again: Vec<_> = (0..5)
+        .map(|_| {
+            sim.step_varying(0.01, &mut inputs_at).unwrap();
+            record(&mut sim)
+        })
+        .collect();
+    assert_eq!(first, again, "the restored run differs from the one it was saved from");
+}
