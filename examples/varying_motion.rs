@@ -8,50 +8,13 @@
 //! and the ratio of each time-varying case to the constant one. Used by packaging/bench;
 //! `REPS` sets the repetitions (7), `SECONDS` the simulated time of each (1).
 
-use ffr_blade::sim::rotor::{self, AeroFrame, RotorInputs};
+use ffr_blade::sim::rotor::{self, AeroFrame};
+use ffr_blade::sim::scenario::RootMotion;
 use ffr_blade::sim::{DynamicsOptions, Form, Simulator};
-use nalgebra::Vector3;
-use std::f64::consts::PI;
 use std::time::Instant;
 
-#[derive(Clone, Copy, PartialEq)]
-enum Drive {
-    Constant,
-    Cyclic,
-    Speed,
-    Hub,
-}
-
-fn inputs(d: Drive, w0: f64, t: f64, r: &mut RotorInputs) {
-    *r = RotorInputs::steady(w0);
-    r.azimuth = w0 * t;
-    match d {
-        Drive::Constant => {}
-        Drive::Cyclic => {
-            let amp = 2f64.to_radians();
-            let psi = w0 * t;
-            r.pitch = amp * psi.sin();
-            r.pitch_rate = amp * w0 * psi.cos();
-            r.pitch_acc = -amp * w0 * w0 * psi.sin();
-        }
-        Drive::Speed => {
-            let (e, nu) = (0.05, 2.0 * PI * 1.5);
-            r.speed = w0 * (1.0 + e * (nu * t).sin());
-            r.speed_dot = w0 * e * nu * (nu * t).cos();
-            r.azimuth = w0 * (t + e * (1.0 - (nu * t).cos()) / nu);
-        }
-        Drive::Hub => {
-            let (nh, nr) = (2.0 * PI * 3.0, 2.0 * PI * 0.9);
-            r.hub_acc = Vector3::new(0.0, 0.0, 2.0 * (nh * t).sin());
-            r.hub_omega = Vector3::new(0.05 * (nr * t).sin(), 0.0, 0.0);
-            r.hub_omega_dot = Vector3::new(0.05 * nr * (nr * t).cos(), 0.0, 0.0);
-            r.gravity = Vector3::new(0.0, 0.0, -9.81);
-        }
-    }
-}
-
 /// µs per internal step of one run.
-fn run(form: Form, d: Drive, tolerance: Option<f64>, seconds: f64) -> f64 {
+fn run(form: Form, d: RootMotion, tolerance: Option<f64>, seconds: f64) -> f64 {
     let blade = ffr_blade::io::default_blade();
     let mut sim = Simulator::new(&blade, DynamicsOptions { form, ..Default::default() }).unwrap();
     if let Some(t) = tolerance {
@@ -67,7 +30,7 @@ fn run(form: Form, d: Drive, tolerance: Option<f64>, seconds: f64) -> f64 {
         &time,
         AeroFrame::Root,
         &mut |t, r, u| {
-            inputs(d, w0, t, r);
+            *r = d.rotor_inputs(w0, t);
             let k = (t / 0.01 + 1e-9).floor();
             for (i, f) in u.aero_force.iter_mut().enumerate() {
                 f[2] = 100.0 * i as f64 * (1.0 + 0.2 * (0.1 * k).sin());
@@ -91,17 +54,19 @@ fn main() {
     if let Ok(one) = std::env::var("ONLY") {
         // one case for a profiler: "modal" or "nodal", cyclic pitch, frozen
         let form = if one.starts_with("modal") { Form::Modal { modes: 20, reference_speed: w0 } } else { Form::Nodal };
-        let d = if one.ends_with("constant") { Drive::Constant } else { Drive::Cyclic };
+        let d = if one.ends_with("constant") { RootMotion::Constant } else { RootMotion::CyclicPitch };
         println!("{one}: {:.2} us per step", run(form, d, None, seconds));
         return;
     }
     println!("time-varying root motion, rotor mode, 1 ms internal / 10 ms communication steps, {reps} runs of {seconds} s: µs per internal step (min / median / max), ratio of medians to constant motion");
     for (label, form) in [("nodal, 20 elements", Form::Nodal), ("modal, 20 modes", Form::Modal { modes: 20, reference_speed: w0 })] {
         for (tname, tol) in [("frozen within the drift tolerance", None), ("factorised at every change (before)", Some(0.0))] {
-            let cost = |d: Drive| stats((0..reps).map(|_| run(form, d, tol, seconds)).collect());
-            let constant = cost(Drive::Constant);
+            let cost = |d: RootMotion| stats((0..reps).map(|_| run(form, d, tol, seconds)).collect());
+            let constant = cost(RootMotion::Constant);
             print!("  {label}, {tname}: constant {:.2} / {:.2} / {:.2}", constant[0], constant[1], constant[2]);
-            for (dname, d) in [("cyclic pitch", Drive::Cyclic), ("shaft speed", Drive::Speed), ("hub motion", Drive::Hub)] {
+            for (dname, d) in
+                [("cyclic pitch", RootMotion::CyclicPitch), ("shaft speed", RootMotion::SpeedSwing), ("hub motion", RootMotion::MovingHub)]
+            {
                 let c = cost(d);
                 print!("; {dname} {:.2} / {:.2} / {:.2} ({:.2}x)", c[0], c[1], c[2], c[1] / constant[1]);
             }

@@ -7,52 +7,14 @@
 //! (the speed itself is in `bash packaging/bench`, not asserted here).
 
 use ffr_blade::model::Blade;
-use ffr_blade::sim::rotor::{self, AeroFrame, RotorInputs};
+use ffr_blade::sim::rotor::{self, AeroFrame};
+use ffr_blade::sim::scenario::RootMotion;
 use ffr_blade::sim::{DynamicsOptions, Form, Inputs, Simulator};
 use nalgebra::Vector3;
-use std::f64::consts::PI;
-
-#[derive(Clone, Copy, Debug)]
-enum Scenario {
-    /// 2° of 1/rev cyclic pitch at the nominal speed.
-    Cyclic,
-    /// Ω(t) = Ω₀ (1 + 0.05 sin 2π·1.5 t), a governed shaft speed's swing, with its Ω̇ and ψ.
-    Speed,
-    /// The hub heaving and rolling at 3 Hz and 0.9 Hz: hub acceleration 2 m/s², a roll rate
-    /// of 0.05 rad/s amplitude, gravity on.
-    Hub,
-}
-
-fn rotor_inputs(s: Scenario, w0: f64, t: f64, r: &mut RotorInputs) {
-    *r = RotorInputs::steady(w0);
-    match s {
-        Scenario::Cyclic => {
-            let (amp, psi) = (2f64.to_radians(), w0 * t);
-            r.azimuth = psi;
-            r.pitch = amp * psi.sin();
-            r.pitch_rate = amp * w0 * psi.cos();
-            r.pitch_acc = -amp * w0 * w0 * psi.sin();
-        }
-        Scenario::Speed => {
-            let (e, nu) = (0.05, 2.0 * PI * 1.5);
-            r.speed = w0 * (1.0 + e * (nu * t).sin());
-            r.speed_dot = w0 * e * nu * (nu * t).cos();
-            r.azimuth = w0 * (t + e * (1.0 - (nu * t).cos()) / nu);
-        }
-        Scenario::Hub => {
-            let (nh, nr) = (2.0 * PI * 3.0, 2.0 * PI * 0.9);
-            r.azimuth = w0 * t;
-            r.hub_acc = Vector3::new(0.0, 0.0, 2.0 * (nh * t).sin());
-            r.hub_omega = Vector3::new(0.05 * (nr * t).sin(), 0.0, 0.0);
-            r.hub_omega_dot = Vector3::new(0.05 * nr * (nr * t).cos(), 0.0, 0.0);
-            r.gravity = Vector3::new(0.0, 0.0, -9.81);
-        }
-    }
-}
 
 /// Every output at each communication point of a 0.6 s run with 10 ms steps, and the
 /// factorisations it took.
-fn run(blade: &Blade, form: Form, s: Scenario, tolerance: f64) -> (Vec<Vec<f64>>, u64) {
+fn run(blade: &Blade, form: Form, s: RootMotion, tolerance: f64) -> (Vec<Vec<f64>>, u64) {
     let options = DynamicsOptions { form, ..Default::default() };
     let mut sim = Simulator::new(blade, options).unwrap();
     sim.set_refactor_tolerance(tolerance).unwrap();
@@ -74,7 +36,7 @@ fn run(blade: &Blade, form: Form, s: Scenario, tolerance: f64) -> (Vec<Vec<f64>>
         &time,
         AeroFrame::Root,
         &mut |t, r, u| {
-            rotor_inputs(s, w0, t, r);
+            *r = s.rotor_inputs(w0, t);
             lift(t, u);
         },
         &mut |p| {
@@ -92,7 +54,7 @@ fn run(blade: &Blade, form: Form, s: Scenario, tolerance: f64) -> (Vec<Vec<f64>>
 
 fn check(form: Form, label: &str) {
     let blade = ffr_blade::io::default_blade();
-    for s in [Scenario::Cyclic, Scenario::Speed, Scenario::Hub] {
+    for s in [RootMotion::CyclicPitch, RootMotion::SpeedSwing, RootMotion::MovingHub] {
         let (exact, n_exact) = run(&blade, form, s, 0.0);
         let (frozen, n_frozen) = run(&blade, form, s, ffr_blade::sim::drift::DEFAULT_REFACTOR_TOLERANCE);
         let mut worst: (f64, usize) = (0.0, 0);
@@ -135,10 +97,9 @@ fn a_restored_state_continues_bit_for_bit_under_cyclic_pitch() {
     let mut sim = Simulator::new(&blade, DynamicsOptions::default()).unwrap();
     let w0 = blade.rotor.nominal_speed;
     let ns = sim.model.aero.station_count();
-    let mut r = RotorInputs::default();
     let mut u = Inputs::new(ns, Default::default());
     let mut inputs_at = |t: f64, buf: &mut Inputs| {
-        rotor_inputs(Scenario::Cyclic, w0, t, &mut r);
+        let r = RootMotion::CyclicPitch.rotor_inputs(w0, t);
         for (i, f) in buf.aero_force.iter_mut().enumerate() {
             *f = Vector3::new(0.0, 0.0, 50.0 * (i + 1) as f64);
         }

@@ -13,7 +13,7 @@ impl Dense {
     pub fn zeros(n: usize) -> Dense {
         Dense { n, data: vec![0.0; n * n] }
     }
-    /// The stored entries, row by row (for a band, the 2 kd + 1 diagonals of each row).
+    /// The stored entries, row by row.
     pub fn data(&self) -> &[f64] {
         &self.data
     }

@@ -123,18 +123,14 @@ impl FfrModel {
     /// configuration of it ([`Mesh::deformed`]), stress-free: [`super::reference`] adds the
     /// prestress and the reference shape of a deflected reference.
     pub fn on_mesh(blade: &Blade, options: ModelOptions, mesh: Mesh) -> FfrModel {
-        FfrModel::on_mesh_with(blade, options, mesh, LoadStiffness::Build)
+        FfrModel::on_mesh_for(blade, options, mesh, LoadStiffness::Build, GeometricFields::Basis)
     }
 
-    /// [`Self::on_mesh`], with the station loads' geometric stiffness K_load only where asked:
-    /// an analysis without station loads never reads it, and it is a third of the set-up.
-    pub fn on_mesh_with(blade: &Blade, options: ModelOptions, mesh: Mesh, load_stiffness: LoadStiffness) -> FfrModel {
-        FfrModel::on_mesh_for(blade, options, mesh, load_stiffness, GeometricFields::Basis)
-    }
-
-    /// [`Self::on_mesh_with`], the geometric stiffness of the body forces for the basis
-    /// fields (a model of any motion) or for one motion's field only (a model of one operating
-    /// point: a twelfth of that part of the set-up, and the model refuses other motions).
+    /// [`Self::on_mesh`], with the station loads' geometric stiffness K_load only where asked
+    /// (an analysis without station loads never reads it, and it is a third of the set-up),
+    /// and the geometric stiffness of the body forces for the basis fields (a model of any
+    /// motion) or for one motion's field only (a model of one operating point: a twelfth of
+    /// that part of the set-up, and the model refuses other motions).
     pub fn on_mesh_for(
         blade: &Blade,
         options: ModelOptions,
@@ -212,24 +208,25 @@ impl FfrModel {
         (0..aero.station_count()).map(|j| aero.station_frame(j)).collect()
     }
 
-    /// The model with the basis fields' geometric stiffness (a model of any motion), assembled
-    /// now where it was built for one motion's field ([`GeometricFields::Motion`]).
-    pub fn with_basis_fields(mut self) -> FfrModel {
+    /// The model with what `load_stiffness` and `fields` ask for that it lacks, assembled now
+    /// from one set of unit-resultant matrices: K_load where it was skipped
+    /// ([`LoadStiffness::Skip`]) and Build is asked, the basis fields' K_geo where it was built
+    /// for one motion's field ([`GeometricFields::Motion`]) and Basis is asked; unchanged
+    /// otherwise, and where the steady stress is not modelled.
+    pub fn completed(mut self, load_stiffness: LoadStiffness, fields: GeometricFields) -> FfrModel {
         let choice = self.options.geometric_stiffness;
-        if self.inv.k_geo_of.is_some() {
+        let loads = load_stiffness == LoadStiffness::Build && self.inv.k_load.is_empty();
+        let basis = fields == GeometricFields::Basis && self.inv.k_geo_of.is_some();
+        if !choice.includes_stress() || !(loads || basis) {
+            return self;
+        }
+        let unit = UnitResultants::new(&self.mesh, choice);
+        if basis {
             let basis: Vec<Field> = (0..N_FIELD_BASIS).map(Field::basis).collect();
-            self.inv.k_geo = self.geometric_of_fields(&basis, &UnitResultants::new(&self.mesh, choice));
+            self.inv.k_geo = self.geometric_of_fields(&basis, &unit);
             self.inv.k_geo_of = None;
         }
-        self
-    }
-
-    /// The model with the station loads' geometric stiffness K_load, assembled now where it was
-    /// skipped ([`LoadStiffness::Skip`]); unchanged where it is there or not modelled.
-    pub fn with_load_stiffness(mut self) -> FfrModel {
-        let choice = self.options.geometric_stiffness;
-        if self.inv.k_load.is_empty() && choice.includes_stress() {
-            let unit = UnitResultants::new(&self.mesh, choice);
+        if loads {
             self.inv.k_load = self.aero.load_stiffness(&self.assembly(), &unit);
         }
         self

@@ -80,15 +80,7 @@ impl UnitResultants {
     /// root frame instead of 24). For a model that forms one or two loads' matrices, where
     /// the unit matrices would be used once.
     pub fn direct(mesh: &Mesh, choice: GeometricStiffness) -> UnitResultants {
-        let direct = mesh
-            .elements
-            .iter()
-            .enumerate()
-            .map(|(e, el)| {
-                let o = el.frame0.transpose() * elastic_offset(mesh, e);
-                ([o.y, o.z], GAUSS.map(|(sig, _)| mesh.section_at(el.arc(sig)).tension_torsion))
-            })
-            .collect();
+        let direct = (0..mesh.elements.len()).map(|e| elastic_line(mesh, e)).collect();
         UnitResultants { components: choice.components(), matrices: Vec::new(), direct }
     }
 
@@ -100,13 +92,11 @@ impl UnitResultants {
             .iter()
             .enumerate()
             .map(|(e, el)| {
-                // the element's strains are those of its elastic (shear-centre) line
-                let o = el.frame0.transpose() * elastic_offset(mesh, e);
-                let tt: [f64; 4] = GAUSS.map(|(sig, _)| mesh.section_at(el.arc(sig)).tension_torsion);
+                let (o, tt) = elastic_line(mesh, e);
                 (0..4 * components)
                     .map(|gc| {
                         let (g, c) = (gc / components, gc % components);
-                        let local = element::on_elastic_line(&element::geometric_unit_local(el.length, g, c, tt[g]), [o.y, o.z]);
+                        let local = element::on_elastic_line(&element::geometric_unit_local(el.length, g, c, tt[g]), o);
                         element::matrix_global(&local, &el.frame0)
                     })
                     .collect()
@@ -147,6 +137,14 @@ impl UnitResultants {
             None => kg,
         }
     }
+}
+
+/// Element e's elastic (shear-centre) line, on which its strains are taken: its offset in
+/// the element frame (ξ, η) and k_A² at the four sampling points.
+fn elastic_line(mesh: &Mesh, e: usize) -> ([f64; 2], [f64; 4]) {
+    let el = &mesh.elements[e];
+    let o = el.frame0.transpose() * elastic_offset(mesh, e);
+    ([o.y, o.z], GAUSS.map(|(sig, _)| mesh.section_at(el.arc(sig)).tension_torsion))
 }
 
 /// Offset (root frame) of element e's elastic line, on which its strains are taken, from

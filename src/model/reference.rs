@@ -108,7 +108,7 @@ pub fn model_about(
 ) -> Result<FfrModel, ReferenceError> {
     let mut model = model_about_from(blade, options, choice, motion, loads, None, GeometricFields::Basis)?;
     // a model for any later use (a simulation's station loads among them)
-    model = model.with_load_stiffness();
+    model = model.completed(LoadStiffness::Build, GeometricFields::Basis);
     Ok(model)
 }
 
@@ -200,12 +200,7 @@ pub fn steady_reference_from(
                     Err(_) => return Err(ReferenceError::Unstable { iteration, negative_pivots: 0 }),
                 }
             }
-            if load_stiffness == LoadStiffness::Build {
-                model = model.with_load_stiffness();
-            }
-            if fields == GeometricFields::Basis {
-                model = model.with_basis_fields();
-            }
+            model = model.completed(load_stiffness, fields);
             return Ok(finish(model, config, external, undeformed_stations, iteration, residual, &mesh0));
         }
         if iteration == MAX_ITERATIONS {

@@ -9,7 +9,7 @@
 //! piece's sensitivity νₚ ≈ ‖S₀⁻¹ sₚ Xₚ‖ (Xₚ a piece of K or G, sₚ its weight in S:
 //! (1 − α_f) β h² for K, (1 − α_f) γ h for G). The matrix is factorised again when ρ exceeds
 //! the tolerance; a tolerance of 0 factorises at every change of K or C, which was the only
-//! behaviour before (docs/theory.md §8.2).
+//! behaviour before (`Core::stale` decides that case itself; docs/theory.md §9.3).
 //!
 //! The sensitivities are estimated once, by power iteration at h = h_max: each grows with h
 //! for the modes the step resolves (sₚ ∝ h or h² against M), so they bound those at the
@@ -19,7 +19,7 @@ use crate::model::hub::N_FIELD_BASIS;
 use nalgebra::Vector3;
 
 /// The drift tolerance used unless a simulation sets its own ([`super::Simulator::set_refactor_tolerance`]):
-/// chosen by measurement, docs/theory.md §8.2.
+/// chosen by measurement, docs/theory.md §9.3.
 pub const DEFAULT_REFACTOR_TOLERANCE: f64 = 1e-3;
 
 /// Power iterations per sensitivity.
@@ -74,17 +74,9 @@ impl Drift {
     }
 
     /// Whether S must be factorised for step h at these inputs: none valid, another h, or ρ
-    /// above `tolerance` (with tolerance 0, any change of a piece that moves S).
+    /// above `tolerance` (not finite included).
     pub fn stale(&self, h: f64, tolerance: f64, coef: &[f64; N_FIELD_BASIS], omega: &Vector3<f64>, loads: &[f64]) -> bool {
-        if self.h != Some(h) {
-            return true;
-        }
-        let rho = self.measure(coef, omega, loads);
-        if tolerance == 0.0 {
-            rho > 0.0 || !rho.is_finite()
-        } else {
-            !(rho <= tolerance)
-        }
+        self.h != Some(h) || !(self.measure(coef, omega, loads) <= tolerance)
     }
 }
 

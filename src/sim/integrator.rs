@@ -31,6 +31,11 @@ pub struct AlphaCoefficients {
 }
 
 impl AlphaCoefficients {
+    /// The weights of M, C and K in the iteration matrix S of step h:
+    /// (1 − α_m, (1 − α_f) γ h, (1 − α_f) β h²).
+    pub fn weights(&self, h: f64) -> (f64, f64, f64) {
+        (1.0 - self.am, (1.0 - self.af) * self.gamma * h, (1.0 - self.af) * self.beta * h * h)
+    }
     pub fn new(rho: f64) -> AlphaCoefficients {
         let am = (2.0 * rho - 1.0) / (rho + 1.0);
         let af = rho / (rho + 1.0);
@@ -110,7 +115,7 @@ pub struct Core<M, F> {
     out: OutputScratch,
     /// What S was factorised for, and how far that may drift; `current`: neither K nor C
     /// has been formed since (S is exactly that of the step).
-    pub drift: Drift,
+    drift: Drift,
     current: bool,
 }
 
@@ -220,6 +225,11 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         }
     }
 
+    /// No factorisation of S is valid any more (the next step factorises).
+    pub fn invalidate(&mut self) {
+        self.drift.h = None;
+    }
+
     /// Factorises S for the step h under the current K and C and records what for.
     pub fn factor(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Result<(), SingularPivot> {
         self.drift.h = None;
@@ -230,7 +240,8 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
     }
 
     fn factor_only(&mut self, inv: &Invariants<M>, p: &AlphaCoefficients, h: f64) -> Result<(), SingularPivot> {
-        let terms = [(1.0 - p.am, &inv.mass), ((1.0 - p.af) * p.gamma * h, &self.c), ((1.0 - p.af) * p.beta * h * h, &self.k)];
+        let (wm, wc, wk) = p.weights(h);
+        let terms = [(wm, &inv.mass), (wc, &self.c), (wk, &self.k)];
         self.s.set_combination(&terms);
         self.lu.factor_from(&self.s)
     }
@@ -250,7 +261,7 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
         self.set_load_stiffness(inv, std::iter::repeat(0.0));
         self.form_stiffness();
         self.factor_only(inv, p, h)?;
-        let (sk, sg) = ((1.0 - p.af) * p.beta * h * h, (1.0 - p.af) * p.gamma * h);
+        let (_, sg, sk) = p.weights(h);
         let (y, work, lu) = (&mut self.scratch.t1, &mut self.scratch.t2, &self.lu);
         let mut nu = |x: &M, s: f64| {
             s * power_estimate(y, |y| {
@@ -417,24 +428,24 @@ impl<M: Matrix, F: Factor<M>> Core<M, F> {
             sc.r[i] = self.f[i] - sc.r[i] - sc.t1[i];
         }
         if !self.current {
+            sc.d.copy_from_slice(&sc.r);
+        }
+        self.lu.solve_in_place(&mut sc.r);
+        if !self.current {
             // S₀ is not S: one modified-Newton correction, Δ += S₀⁻¹ (R − S Δ), which
             // takes the unsatisfied balance from δS Δ to δS S₀⁻¹ δS Δ
-            sc.d.copy_from_slice(&sc.r);
-            self.lu.solve_in_place(&mut sc.r);
-            let (c1, c2) = ((1.0 - af) * g * h, (1.0 - af) * b * h * h);
+            let (wm, wc, wk) = p.weights(h);
             inv.mass.mul_vec(&sc.r, &mut sc.t1);
             self.c.mul_vec(&sc.r, &mut sc.t2);
             for i in 0..self.m {
-                sc.d[i] -= (1.0 - p.am) * sc.t1[i] + c1 * sc.t2[i];
+                sc.d[i] -= wm * sc.t1[i] + wc * sc.t2[i];
             }
             self.k.mul_vec(&sc.r, &mut sc.t1);
             for i in 0..self.m {
-                sc.d[i] -= c2 * sc.t1[i];
+                sc.d[i] -= wk * sc.t1[i];
             }
             self.lu.solve_in_place(&mut sc.d);
             sc.r.iter_mut().zip(&sc.d).for_each(|(r, d)| *r += d);
-        } else {
-            self.lu.solve_in_place(&mut sc.r);
         }
         for i in 0..self.m {
             let an = st.a[i] + sc.r[i];

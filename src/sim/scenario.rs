@@ -2,8 +2,10 @@
 //! `ffr-blade scenario`, packaging/run_default.py) and the Python sweeps: lift per length
 //! growing as r² along the span to `lift_tip` at the tip (r = s / L of each aero station of
 //! the blade), a drag of 5 % of it toward the trailing edge (−y), and optionally a 1 − cos
-//! gust raising the lift by `amplitude` at its peak.
+//! gust raising the lift by `amplitude` at its peak. And the time-varying root motions the
+//! frozen iteration matrix is measured on ([`RootMotion`]).
 
+use super::rotor::RotorInputs;
 use super::signals::Inputs;
 use crate::model::Blade;
 use nalgebra::Vector3;
@@ -65,5 +67,52 @@ impl LiftScenario {
         for (f, r) in u.aero_force.iter_mut().zip(r) {
             *f = self.force(*r, t);
         }
+    }
+}
+
+/// Time-varying root motion in rotor mode, the cases the frozen iteration matrix is measured
+/// on (tests/frozen_matrix.rs for its accuracy, examples/varying_motion for its cost): every
+/// one at the nominal speed Ω₀ with the blade file's pitch, azimuth ψ = Ω₀ t unless said.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RootMotion {
+    /// Constant pitch and speed, the hub at rest, no gravity.
+    Constant,
+    /// 2° of 1/rev cyclic pitch, with its rate and acceleration.
+    CyclicPitch,
+    /// Ω(t) = Ω₀ (1 + 0.05 sin 2π·1.5 t), a governed shaft speed's swing, with its Ω̇ and ψ.
+    SpeedSwing,
+    /// The hub heaving and rolling at 3 Hz and 0.9 Hz: hub acceleration 2 m/s², a roll rate
+    /// of 0.05 rad/s amplitude, gravity on.
+    MovingHub,
+}
+
+impl RootMotion {
+    /// The rotor inputs at time t for nominal speed `w0` (rad/s).
+    pub fn rotor_inputs(self, w0: f64, t: f64) -> RotorInputs {
+        let mut r = RotorInputs::steady(w0);
+        r.azimuth = w0 * t;
+        match self {
+            RootMotion::Constant => {}
+            RootMotion::CyclicPitch => {
+                let (amp, psi) = (2f64.to_radians(), w0 * t);
+                r.pitch = amp * psi.sin();
+                r.pitch_rate = amp * w0 * psi.cos();
+                r.pitch_acc = -amp * w0 * w0 * psi.sin();
+            }
+            RootMotion::SpeedSwing => {
+                let (e, nu) = (0.05, 2.0 * PI * 1.5);
+                r.speed = w0 * (1.0 + e * (nu * t).sin());
+                r.speed_dot = w0 * e * nu * (nu * t).cos();
+                r.azimuth = w0 * (t + e * (1.0 - (nu * t).cos()) / nu);
+            }
+            RootMotion::MovingHub => {
+                let (nh, nr) = (2.0 * PI * 3.0, 2.0 * PI * 0.9);
+                r.hub_acc = Vector3::new(0.0, 0.0, 2.0 * (nh * t).sin());
+                r.hub_omega = Vector3::new(0.05 * (nr * t).sin(), 0.0, 0.0);
+                r.hub_omega_dot = Vector3::new(0.05 * nr * (nr * t).cos(), 0.0, 0.0);
+                r.gravity = Vector3::new(0.0, 0.0, -9.81);
+            }
+        }
+        r
     }
 }

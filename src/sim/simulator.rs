@@ -23,7 +23,7 @@ use super::soft::SoftModes;
 use crate::linalg::{Band, BandLu, Dense, DenseLu};
 use crate::model::invariants::DampingTerm;
 use crate::model::linearisation::LinearisationCheck;
-use crate::model::{steady_rotation, Blade, FfrModel, HubMotion, Rotor};
+use crate::model::{steady_rotation, Blade, FfrModel, GeometricFields, HubMotion, LoadStiffness, Rotor};
 use nalgebra::Vector3;
 
 // one per simulator, so the modal variant's size costs nothing worth a box
@@ -119,11 +119,11 @@ impl Simulator {
     /// ([`crate::model::reference::model_about`]); `rotor` is its blade's.
     pub fn from_model(model: FfrModel, rotor: &Rotor, options: DynamicsOptions) -> Result<Simulator, DynamicsError> {
         check_options(&options)?;
-        // the station loads' steady stress where an analysis' model left it out
-        let model = model.with_load_stiffness();
         if model.inv.k_geo_of.is_some() {
             return Err(DynamicsError::Input("the model was built for one motion's body-force field (GeometricFields::Motion); the time integration needs the basis fields'".into()));
         }
+        // the station loads' steady stress where an analysis' model left it out
+        let model = model.completed(LoadStiffness::Build, GeometricFields::Basis);
         if let DampingTerm::Unavailable(why) = &model.inv.damping {
             return Err(DynamicsError::Damping(why.clone()));
         }
@@ -265,7 +265,7 @@ impl Simulator {
         self.check_inputs(inputs)?;
         self.time = t0;
         self.assembled = None;
-        with_form!(self, core, _inv, _b => core.drift.h = None);
+        with_form!(self, core, _inv, _b => core.invalidate());
         self.assemble(inputs);
         let steady = self.options.initial == InitialState::Steady;
         let rest = &self.rest;
@@ -345,7 +345,10 @@ impl Simulator {
             }
             Err(e) => {
                 self.varying = buf;
-                with_form!(self, core, _inv, _b => { core.restore(); core.drift.h = None });
+                with_form!(self, core, _inv, _b => {
+                    core.restore();
+                    core.invalidate()
+                });
                 Err(e)
             }
         }
@@ -397,7 +400,7 @@ impl Simulator {
         s.a.copy_from_slice(a);
         self.time = time;
         self.end_valid = false;
-        with_form!(self, core, _inv, _b => core.drift.h = None);
+        with_form!(self, core, _inv, _b => core.invalidate());
         Ok(())
     }
 
